@@ -1,0 +1,73 @@
+# rbc_ib.h - build, test, benchmark.
+#   make            build tests, examples and tools into build/
+#   make test       compile checks + unit/verification tests (last line: N passed, M failed)
+#   make demo       the fluid example at the paper's resolution
+#   make bench      timings (not a test)
+# LAPACK_LIBS picks the LAPACK/BLAS: reference by default, or
+#   make LAPACK_LIBS=-lopenblas
+#   make LAPACK_LIBS="-L/usr/lib/x86_64-linux-gnu/openblas-pthread -lopenblas"
+
+CC      ?= cc
+CXX     ?= c++
+CFLAGS  ?= -O2 -g
+WARN    := -Wall -Wextra -pedantic
+LAPACK_LIBS ?= -llapack -lblas
+LIBS    := $(LAPACK_LIBS) -lm
+B       := build
+
+.PHONY: all test demo bench deps compile-check cc-lines clean
+
+all: $(B)/run_tests $(B)/fluid_channel $(B)/rbc_bench
+
+$(B):
+	@mkdir -p $(B)
+
+# Say which package is missing instead of failing with a linker message.
+deps: | $(B)
+	@printf 'int dpttrf_(void); int main(void){ return dpttrf_ == 0; }\n' > $(B)/deps.c
+	@$(CC) $(B)/deps.c -o $(B)/deps $(LIBS) 2>/dev/null || { \
+	  echo "error: cannot link LAPACK with LAPACK_LIBS='$(LAPACK_LIBS)'."; \
+	  echo "  Debian/Ubuntu: apt-get install liblapack-dev   (or libopenblas-dev and make LAPACK_LIBS=-lopenblas)"; \
+	  exit 1; }
+
+$(B)/run_tests: tests/run_tests.c tests/test.h tests/*.c rbc_ib.h | deps $(B)
+	$(CC) -std=c99 $(CFLAGS) $(WARN) -o $@ tests/run_tests.c $(LIBS)
+
+$(B)/fluid_channel: examples/fluid_channel.c rbc_ib.h | deps $(B)
+	$(CC) $(CFLAGS) $(WARN) -I. -o $@ $< $(LIBS)
+
+$(B)/rbc_bench: tools/rbc_bench.c rbc_ib.h | deps $(B)
+	$(CC) -std=c99 -O2 $(WARN) -o $@ $< $(LIBS)
+
+# The header as C99 and as C++ under gcc and clang, warnings are errors.
+COMPILERS_C   := $(shell command -v gcc 2>/dev/null) $(shell command -v clang 2>/dev/null)
+COMPILERS_CXX := $(shell command -v g++ 2>/dev/null) $(shell command -v clang++ 2>/dev/null)
+compile-check: | deps $(B)
+	@for c in $(COMPILERS_C); do \
+	  $$c -std=c99 $(WARN) -Werror -O1 -o $(B)/cc_c tests/compile_check.c $(LIBS) && ./$(B)/cc_c >/dev/null \
+	    && echo "compile-check: ok   $$(basename $$c) -std=c99" || { echo "compile-check: FAIL $$c -std=c99"; exit 1; }; \
+	done
+	@for c in $(COMPILERS_CXX); do \
+	  $$c -x c++ $(WARN) -Werror -O1 -o $(B)/cc_cxx tests/compile_check.c $(LIBS) && ./$(B)/cc_cxx >/dev/null \
+	    && echo "compile-check: ok   $$(basename $$c) (C++)" || { echo "compile-check: FAIL $$c (C++)"; exit 1; }; \
+	done
+
+cc-lines:
+	@bash tests/cc_lines.sh
+
+test: compile-check cc-lines $(B)/run_tests
+	@./$(B)/run_tests
+
+demo: $(B)/fluid_channel
+	./$(B)/fluid_channel
+
+BENCH_SIZES ?= 80 160 320 640
+bench: $(B)/rbc_bench
+	@for n in $(BENCH_SIZES); do \
+	  if [ $$n -ge 640 ]; then ./$(B)/rbc_bench fluid $$n 50 0; \
+	  elif [ $$n -ge 320 ]; then ./$(B)/rbc_bench fluid $$n 100 1; \
+	  else ./$(B)/rbc_bench fluid $$n 200 1; fi; \
+	done
+
+clean:
+	rm -rf $(B) out

@@ -1,0 +1,39 @@
+/* rbc_ib.h test runner: one translation unit with the implementation, so the
+   tests can reach the internal (static) pieces they verify one by one.
+   Build: see the Makefile (make test). Run: ./run_tests [name-substring] */
+#define RBC_IB_IMPLEMENTATION
+#include "../rbc_ib.h"
+#include "test.h"
+#include <time.h>
+
+int test_failures = 0;
+
+#include "test_fft.c"
+#include "test_fluid.c"
+
+static const test_case all_tests[] = {
+    FFT_TESTS
+    FLUID_TESTS
+};
+
+int main(int argc, char **argv)
+{
+    const int n = (int)(sizeof all_tests / sizeof all_tests[0]);
+    int i, passed = 0, failed = 0;
+    for (i = 0; i < n; ++i) {
+        clock_t c0;
+        if (argc > 1 && !strstr(all_tests[i].name, argv[1])) continue;
+        test_failures = 0;
+        printf("%s\n", all_tests[i].name);
+        fflush(stdout);
+        c0 = clock();
+        all_tests[i].fn();
+        printf("  %s  (%.2f s)\n", test_failures ? "FAILED" : "ok",
+               (double)(clock() - c0) / CLOCKS_PER_SEC);
+        fflush(stdout);
+        if (test_failures) ++failed;
+        else ++passed;
+    }
+    printf("%d passed, %d failed\n", passed, failed);
+    return failed ? 1 : 0;
+}

@@ -1,0 +1,56 @@
+/* The batched mixed-radix FFT against the direct DFT, for lengths that use
+   every butterfly (4, 2, 3, 5, a generic prime, a prime above the pointer
+   table) and batch sizes that are not multiples of a vector width. */
+
+static void test_fft_matches_dft(void)
+{
+    static const int lengths[] = {1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 15, 16, 20, 22, 49, 67, 80, 96, 160, 134};
+    const int m = 3;
+    rbc__mem mem;
+    unsigned long long seed = 1;
+    size_t li;
+    memset(&mem, 0, sizeof mem);
+    for (li = 0; li < sizeof lengths / sizeof lengths[0]; ++li) {
+        const int n = lengths[li];
+        rbc__fft f;
+        double *x = (double *)malloc(sizeof(double) * 2 * m * n), *y = (double *)malloc(sizeof(double) * 2 * m * n);
+        double *x0 = (double *)malloc(sizeof(double) * 2 * m * n);
+        double err = 0, scale = 0, rt = 0;
+        int k, j, b, inv;
+        CHECK(rbc__fft_init(&f, n, &mem) == RBC_SUCCESS, "init n=%d", n);
+        for (k = 0; k < 2 * m * n; ++k) x0[k] = test_rand(&seed);
+        for (inv = 0; inv < 2; ++inv) {
+            const double sg = inv ? 1.0 : -1.0;
+            memcpy(x, x0, sizeof(double) * 2 * m * n);
+            rbc__fft_run(&f, x, y, m, inv);
+            for (k = 0; k < n; ++k)
+                for (b = 0; b < m; ++b) {
+                    /* direct sum in long double: the reference */
+                    long double re = 0, im = 0;
+                    for (j = 0; j < n; ++j) {
+                        long double ang = sg * 2.0L * 3.14159265358979323846264338L * (long double)((long)j * k % n) / n;
+                        long double ar = x0[2 * m * j + b], ai = x0[2 * m * j + m + b];
+                        re += ar * cosl(ang) - ai * sinl(ang);
+                        im += ar * sinl(ang) + ai * cosl(ang);
+                    }
+                    err = fmax(err, fabs((double)re - x[2 * m * k + b]));
+                    err = fmax(err, fabs((double)im - x[2 * m * k + m + b]));
+                    scale = fmax(scale, fabs((double)re));
+                }
+        }
+        /* round trip: inverse(forward(x)) = n x */
+        memcpy(x, x0, sizeof(double) * 2 * m * n);
+        rbc__fft_run(&f, x, y, m, 0);
+        rbc__fft_run(&f, x, y, m, 1);
+        for (k = 0; k < 2 * m * n; ++k) rt = fmax(rt, fabs(x[k] / n - x0[k]));
+        /* FFT error grows like eps log n; 1e-14 relative leaves a margin of ~10 */
+        CHECK(err <= 1e-14 * (scale + 1.0), "n=%d: max error %.3g (scale %.3g)", n, err, scale);
+        CHECK(rt <= 1e-14, "n=%d: round trip error %.3g", n, rt);
+        rbc__fft_free(&f, &mem);
+        free(x);
+        free(y);
+        free(x0);
+    }
+}
+
+#define FFT_TESTS {"fft: mixed radix equals the direct DFT", test_fft_matches_dft},

@@ -1,0 +1,592 @@
+/* Verification of the fluid solver, each piece alone and then together:
+   mesh weights, the divergence/gradient pair, the projection (16), the
+   wave-like advection (17), the diffusion (18), exact steady flows, orders of
+   convergence, energy, symmetry, and the fast solver against the reference. */
+
+static rbc_fluid_config small_config(int nx, int ny, double h)
+{
+    rbc_fluid_config c = rbc_fluid_config_init();
+    c.nx = nx;
+    c.ny = ny;
+    c.length = nx * h;
+    c.height = ny * h;
+    return c;
+}
+
+static rbc_fluid *make_fluid(const rbc_fluid_config *c)
+{
+    rbc_fluid *f = NULL;
+    char msg[512];
+    int rc = rbc_fluid_create(c, NULL, &f, msg, sizeof msg);
+    CHECK(rc == RBC_SUCCESS, "rbc_fluid_create: %s (%s)", rbc_result_string(rc), msg);
+    return f;
+}
+
+static double l2_norm(const double *a, int n)
+{
+    double s = 0;
+    int k;
+    for (k = 0; k < n; ++k) s += a[k] * a[k];
+    return sqrt(s);
+}
+
+static double max_abs(const double *a, int n)
+{
+    double m = 0;
+    int k;
+    for (k = 0; k < n; ++k) m = fmax(m, fabs(a[k]));
+    return m;
+}
+
+/* random interior velocity, walls at the wall speeds */
+static void random_velocity(rbc_fluid *f, unsigned long long seed, double amp)
+{
+    const int nx = f->nx, ny = f->ny;
+    int i, j;
+    for (j = 0; j <= ny; ++j)
+        for (i = 0; i < nx; ++i) {
+            f->u[j * nx + i] = amp * test_rand(&seed);
+            f->v[j * nx + i] = amp * test_rand(&seed);
+        }
+    rbc__set_walls(f, f->u, f->v);
+}
+
+static void test_mesh_weights(void)
+{
+    double w[8][4];
+    int t, c;
+    rbc__mesh_weights(w);
+    for (t = 0; t < 8; ++t) {
+        double s = 0;
+        int zeros = 0;
+        for (c = 0; c < 4; ++c) {
+            s += w[t][c];
+            CHECK(w[t][c] >= 0 && w[t][c] <= 1, "weight %d,%d = %g", t, c, w[t][c]);
+            zeros += w[t][c] == 0.0;
+        }
+        /* barycentric coordinates of a centroid in one coarse triangle */
+        CHECK(fabs(s - 1) < 1e-15, "triangle %d: weights sum to %.17g", t, s);
+        CHECK(zeros == 1, "triangle %d: %d zero weights (one corner is off its coarse triangle)", t, zeros);
+    }
+}
+
+/* B and B^T are transposes; B kills constants; B^T kills the constant pressure;
+   the probed stencil is symmetric (S = B0 B0^T). */
+static void test_div_grad_adjoint(void)
+{
+    rbc_fluid_config c = small_config(14, 10, 1e-6);
+    rbc_fluid *f = make_fluid(&c);
+    unsigned long long seed = 7;
+    double *p, *d, lhs = 0, rhs = 0, norm = 0, e;
+    int k, J, dJ, dI;
+    if (!f) return;
+    p = (double *)malloc(sizeof(double) * f->ncnode);
+    d = (double *)malloc(sizeof(double) * f->ncnode);
+    for (k = 0; k < f->ncnode; ++k) p[k] = test_rand(&seed);
+    for (k = 0; k < f->nnode; ++k) {
+        const int j = k / f->nx;
+        const int wall = j == 0 || j == f->ny;
+        f->u[k] = wall ? 0 : test_rand(&seed);
+        f->v[k] = wall ? 0 : test_rand(&seed);
+    }
+    rbc__apply_div(f, f->u, f->v, d);
+    rbc__apply_grad(f, p, f->w[2], f->w[3]);
+    for (k = 0; k < f->ncnode; ++k) lhs += p[k] * d[k], norm += fabs(p[k] * d[k]);
+    for (k = 0; k < f->nnode; ++k) rhs += f->w[2][k] * f->u[k] + f->w[3][k] * f->v[k];
+    CHECK(fabs(lhs - rhs) <= 1e-14 * norm, "p.Bu = %.17g, B^T p.u = %.17g", lhs, rhs);
+    /* constants */
+    for (k = 0; k < f->nnode; ++k) f->u[k] = 0.37, f->v[k] = -1.3;
+    rbc__apply_div(f, f->u, f->v, d);
+    CHECK(max_abs(d, f->ncnode) <= 1e-15 * f->h, "B(const) = %.3g", max_abs(d, f->ncnode));
+    for (k = 0; k < f->ncnode; ++k) p[k] = 2.5;
+    rbc__apply_grad(f, p, f->w[2], f->w[3]);
+    e = fmax(max_abs(f->w[2], f->nnode), max_abs(f->w[3], f->nnode));
+    CHECK(e <= 1e-15 * f->h, "B0^T(const) = %.3g", e);
+    /* stencil symmetry: S((dI, J+dJ), (0, J)) = S((0, J), (dI, J+dJ)) = s[J+dJ][-dJ][-dI] */
+    e = 0;
+    for (J = 0; J < f->ncy; ++J)
+        for (dJ = -2; dJ <= 2; ++dJ)
+            for (dI = -2; dI <= 2; ++dI) {
+                if (J + dJ < 0 || J + dJ >= f->ncy) continue;
+                e = fmax(e, fabs(f->stencil[(J * 5 + dJ + 2) * 5 + dI + 2] -
+                                 f->stencil[((J + dJ) * 5 - dJ + 2) * 5 - dI + 2]));
+            }
+    CHECK(e <= 1e-15 * max_abs(f->stencil, 25 * f->ncy), "stencil asymmetry %.3g", e);
+    free(p);
+    free(d);
+    rbc_fluid_destroy(f);
+}
+
+/* (16): divergence at round-off, idempotent, divergence-free fields kept,
+   and the pressure satisfies rho h^2 (u' - u~)/dt = B0^T p. */
+static void test_projection(void)
+{
+    rbc_fluid_config c = small_config(24, 16, 0.5e-6);
+    rbc_fluid *f;
+    double *d0, *d1, *u1, *v1, e, ref;
+    int k, i, j;
+    unsigned long long seed = 3;
+    c.wall_speed_bottom = 0.01;
+    c.wall_speed_top = -0.02;
+    f = make_fluid(&c);
+    if (!f) return;
+    d0 = (double *)malloc(sizeof(double) * f->ncnode);
+    d1 = (double *)malloc(sizeof(double) * f->ncnode);
+    u1 = (double *)malloc(sizeof(double) * f->nnode);
+    v1 = (double *)malloc(sizeof(double) * f->nnode);
+    random_velocity(f, 11, 0.01);
+    rbc_fluid_divergence(f, d0);
+    memcpy(u1, f->u, sizeof(double) * f->nnode);
+    memcpy(v1, f->v, sizeof(double) * f->nnode);
+    CHECK(rbc_fluid_project(f) == RBC_SUCCESS, "%s", f->msg);
+    rbc_fluid_divergence(f, d1);
+    e = max_abs(d1, f->ncnode) / max_abs(d0, f->ncnode);
+    NOTE("divergence after/before projection: %.2e", e);
+    CHECK(e <= 1e-12, "relative divergence after projection %.3g", e);
+    /* momentum: rho h^2 (u' - u~)/dt = B0^T p */
+    rbc__apply_grad(f, f->p, f->w[4], f->w[5]);
+    e = 0;
+    ref = max_abs(f->w[4], f->nnode);
+    for (k = f->nx; k < f->ny * f->nx; ++k) {
+        const double s = c.density * f->h * f->h / c.dt;
+        e = fmax(e, fabs(s * (f->u[k] - u1[k]) - f->w[4][k]));
+        e = fmax(e, fabs(s * (f->v[k] - v1[k]) - f->w[5][k]));
+    }
+    CHECK(e <= 1e-10 * ref, "momentum residual of (16): %.3g (scale %.3g)", e, ref);
+    /* idempotent */
+    memcpy(u1, f->u, sizeof(double) * f->nnode);
+    memcpy(v1, f->v, sizeof(double) * f->nnode);
+    CHECK(rbc_fluid_project(f) == RBC_SUCCESS, "%s", f->msg);
+    e = 0;
+    for (k = 0; k < f->nnode; ++k) e = fmax(e, fmax(fabs(f->u[k] - u1[k]), fabs(f->v[k] - v1[k])));
+    e /= max_abs(u1, f->nnode);
+    NOTE("second projection changes the field by %.2e (relative)", e);
+    CHECK(e <= 1e-13, "projection not idempotent: %.3g", e);
+    /* a shear profile u = F(y), v = 0 has zero discrete divergence: unchanged */
+    for (j = 0; j <= f->ny; ++j)
+        for (i = 0; i < f->nx; ++i) {
+            u1[j * f->nx + i] = (j == 0) ? c.wall_speed_bottom : (j == f->ny) ? c.wall_speed_top
+                                                                            : 0.01 * test_rand(&seed);
+            v1[j * f->nx + i] = 0;
+        }
+    for (j = 1; j < f->ny; ++j)
+        for (i = 1; i < f->nx; ++i) u1[j * f->nx + i] = u1[j * f->nx];
+    rbc_fluid_set_velocity(f, u1, v1);
+    CHECK(rbc_fluid_project(f) == RBC_SUCCESS, "%s", f->msg);
+    e = 0;
+    for (k = 0; k < f->nnode; ++k) e = fmax(e, fmax(fabs(f->u[k] - u1[k]), fabs(f->v[k])));
+    CHECK(e <= 1e-17, "shear profile changed by %.3g m/s", e);
+    free(d0);
+    free(d1);
+    free(u1);
+    free(v1);
+    rbc_fluid_destroy(f);
+}
+
+/* Advection alone. Fields: phi_x = sin(2 pi x/L) sin^2(pi y/H) (zero on the
+   walls, as the Dirichlet trace must be), phi_y = 0. */
+static double advect_error(int nx, int shear, int *Qout)
+{
+    const double L = 20e-6, H = 10e-6, h = L / nx, U0 = 0.01;
+    rbc_fluid_config c = small_config(nx, nx / 2, h);
+    rbc_fluid *f;
+    double *Vx, *Vy, *px, *py, T, err = 0;
+    int i, j, n, nsteps, Q = 1;
+    /* CFL 0.4 per fluid step at every resolution (the speed is at most U0) */
+    c.dt = 0.4 * h / U0;
+    f = make_fluid(&c);
+    if (!f) return 1e9;
+    Vx = (double *)calloc(f->nnode, sizeof(double));
+    Vy = (double *)calloc(f->nnode, sizeof(double));
+    px = (double *)calloc(f->nnode, sizeof(double));
+    py = (double *)calloc(f->nnode, sizeof(double));
+    for (j = 0; j <= f->ny; ++j)
+        for (i = 0; i < nx; ++i) {
+            const double x = i * h, y = j * h, s = sin(RBC__PI * y / H);
+            Vx[j * nx + i] = shear ? U0 * (2 * y / H - 1) : U0;
+            px[j * nx + i] = sin(2 * RBC__PI * x / L) * s * s;
+        }
+    T = shear ? 0.5 * H / U0 : L / U0; /* one period for the uniform field */
+    nsteps = (int)floor(T / c.dt + 0.5);
+    T = nsteps * c.dt;
+    CHECK(rbc__advect_substeps(f, Vx, Vy, &Q) == RBC_SUCCESS, "%s", f->msg);
+    for (n = 0; n < nsteps; ++n) rbc__advect_by(f, Vx, Vy, px, py, Q);
+    for (j = 0; j <= f->ny; ++j)
+        for (i = 0; i < nx; ++i) {
+            const double x = i * h, y = j * h, s = sin(RBC__PI * y / H);
+            const double xs = x - (shear ? U0 * (2 * y / H - 1) : U0) * T;
+            err = fmax(err, fabs(px[j * nx + i] - sin(2 * RBC__PI * xs / L) * s * s));
+            err = fmax(err, fabs(py[j * nx + i]));
+        }
+    *Qout = Q;
+    free(Vx);
+    free(Vy);
+    free(px);
+    free(py);
+    rbc_fluid_destroy(f);
+    return err;
+}
+
+static void test_advection_order(void)
+{
+    int shear, r, Q = 0;
+    for (shear = 0; shear < 2; ++shear) {
+        double e[3];
+        for (r = 0; r < 3; ++r) e[r] = advect_error(32 << r, shear, &Q);
+        NOTE("%s field: max error %.3e %.3e %.3e (nx = 32, 64, 128), orders %.2f %.2f, Q = %d",
+             shear ? "shear" : "uniform", e[0], e[1], e[2], log2(e[0] / e[1]), log2(e[1] / e[2]), Q);
+        /* P1 with lumped mass on a uniform mesh and a second-order
+           time scheme: the error falls like h^2 at fixed CFL */
+        CHECK(log2(e[1] / e[2]) > 1.8 && log2(e[1] / e[2]) < 2.3, "order %.3f", log2(e[1] / e[2]));
+        CHECK(e[2] < 1e-2, "error %.3g at nx = 128", e[2]);
+    }
+}
+
+static void test_advection_constant_and_cfl(void)
+{
+    rbc_fluid_config c = small_config(20, 12, 1e-6);
+    rbc_fluid *f;
+    double *Vx, *Vy, *px, *py, *p0, e = 0, m0, m1, m2;
+    int k, Q;
+    unsigned long long seed = 5;
+    c.wall_speed_bottom = c.wall_speed_top = 0.3;
+    c.dt = 5.0 * c.length / c.nx / 0.3; /* CFL 5 per fluid step */
+    f = make_fluid(&c);
+    if (!f) return;
+    /* a constant stays constant: V = u = const */
+    for (k = 0; k < f->nnode; ++k) f->u[k] = 0.3, f->v[k] = 0;
+    CHECK(rbc_fluid_advect(f) == RBC_SUCCESS, "%s", f->msg);
+    for (k = 0; k < f->nnode; ++k) e = fmax(e, fmax(fabs(f->u[k] - 0.3), fabs(f->v[k])));
+    CHECK(e == 0.0, "constant changed by %.3g", e);
+    CHECK(f->stats.advection_substeps == 10, "Q = %d for CFL 5 at cfl_max 0.5", f->stats.advection_substeps);
+    /* Stability of the sub-step scheme at the CFL it claims: ONE fluid step
+       long enough for 200 sub-steps at cfl_max = 0.7 (140 cell transits)
+       carrying a random phi by a smooth, discretely divergence-free vortex.
+       A leapfrog past its CFL limit grows by a large factor per sub-step, so
+       200 sub-steps expose it: at Q chosen by the library |phi|_2 stays put;
+       at 1.4 per sub-step (Q = 100) it explodes, so the check is sensitive.
+       (This field is stable to ~1.1-1.2 per sub-step; the header's 1/sqrt(2) is
+       the bound for any V.) */
+    Vx = (double *)calloc(f->nnode, sizeof(double));
+    Vy = (double *)calloc(f->nnode, sizeof(double));
+    px = (double *)calloc(f->nnode, sizeof(double));
+    py = (double *)calloc(f->nnode, sizeof(double));
+    p0 = (double *)calloc(f->nnode, sizeof(double));
+    {
+        const double L = c.length, H = c.height, A = 0.3 * H / RBC__PI;
+        double vmax = 0;
+        int i, j;
+        rbc_fluid_set_wall_speeds(f, 0, 0);
+        for (j = 0; j <= f->ny; ++j)
+            for (i = 0; i < f->nx; ++i) {
+                const double x = i * f->h, y = j * f->h;
+                f->u[j * f->nx + i] = A * sin(2 * RBC__PI * x / L) * sin(2 * RBC__PI * y / H) * RBC__PI / H;
+                f->v[j * f->nx + i] = -A * 2 * RBC__PI / L * cos(2 * RBC__PI * x / L) * pow(sin(RBC__PI * y / H), 2);
+            }
+        CHECK(rbc_fluid_project(f) == RBC_SUCCESS, "%s", f->msg);
+        memcpy(Vx, f->u, sizeof(double) * f->nnode);
+        memcpy(Vy, f->v, sizeof(double) * f->nnode);
+        for (k = f->nx; k < f->ny * f->nx; ++k) p0[k] = test_rand(&seed);
+        for (k = 0; k < f->nnode; ++k) vmax = fmax(vmax, hypot(Vx[k], Vy[k]));
+        f->cfg.dt = 140.0 * f->h / vmax;
+    }
+    f->cfg.cfl_max = 0.7;
+    f->cfg.max_substeps = 1000;
+    CHECK(rbc__advect_substeps(f, Vx, Vy, &Q) == RBC_SUCCESS, "%s", f->msg);
+    memcpy(px, p0, sizeof(double) * f->nnode);
+    m0 = l2_norm(px, f->nnode);
+    rbc__advect_by(f, Vx, Vy, px, py, Q);
+    m1 = l2_norm(px, f->nnode);
+    memcpy(px, p0, sizeof(double) * f->nnode);
+    rbc__advect_by(f, Vx, Vy, px, py, 100);
+    m2 = l2_norm(px, f->nnode);
+    NOTE("vortex V, CFL %.0f in one step: Q = %d keeps |phi|_2 %.3g -> %.3g; Q = 100 (1.4 per sub-step) gives %.3g",
+         f->stats.cfl, Q, m0, m1, m2);
+    CHECK(Q == 200, "Q = %d for CFL 140 at cfl_max 0.7", Q);
+    CHECK(m1 <= 1.1 * m0, "unstable at Q = %d: |phi| %.3g -> %.3g", Q, m0, m1);
+    CHECK(m2 > 1e3 * m0, "Q = 100 did not blow up (%.3g): the stability check is not sensitive", m2);
+    /* more sub-steps than allowed is an error result, not a hang */
+    f->cfg.cfl_max = 0.5;
+    f->cfg.max_substeps = 4;
+    for (k = 0; k < f->nnode; ++k) f->u[k] = 0.3, f->v[k] = 0;
+    CHECK(rbc_fluid_advect(f) == RBC_ERROR_CFL, "expected RBC_ERROR_CFL");
+    CHECK(strstr(f->msg, "max_substeps") != NULL, "message: %s", f->msg);
+    free(Vx);
+    free(Vy);
+    free(px);
+    free(py);
+    free(p0);
+    rbc_fluid_destroy(f);
+}
+
+/* Couette: walls at +-U from rest; steady state is the linear profile, which
+   every sub-step leaves exactly unchanged. */
+static void test_couette(void)
+{
+    rbc_fluid_config c = small_config(20, 20, 1e-6);
+    rbc_fluid *f;
+    const double U = 5e-3;
+    double e = 0;
+    int n, i, j;
+    c.wall_speed_bottom = U;
+    c.wall_speed_top = -U;
+    c.dt = 1e-5; /* the slowest mode decays by 1/(1 + dt nu pi^2/H^2) ~ 0.77 per step */
+    f = make_fluid(&c);
+    if (!f) return;
+    for (n = 0; n < 200; ++n) CHECK(rbc_fluid_step(f) == RBC_SUCCESS, "%s", f->msg);
+    for (j = 0; j <= f->ny; ++j)
+        for (i = 0; i < f->nx; ++i) {
+            const double exact = U * (1.0 - 2.0 * j / f->ny);
+            e = fmax(e, fabs(f->u[j * f->nx + i] - exact));
+            e = fmax(e, fabs(f->v[j * f->nx + i]));
+        }
+    NOTE("Couette: max |u - linear| / U = %.2e after 200 steps", e / U);
+    CHECK(e <= 1e-10 * U, "Couette error %.3g", e / U);
+    rbc_fluid_destroy(f);
+}
+
+/* Poiseuille: body force G, walls at rest; the 5-point Laplacian is exact on
+   the parabola, so the steady nodal values are G y (H - y)/(2 mu). */
+static void test_poiseuille(void)
+{
+    rbc_fluid_config c = small_config(20, 20, 0.5e-6);
+    rbc_fluid *f;
+    const double G = 1.958e6; /* -dp/dx for Re = 0.17 in H = 10 um (SPEC.md) */
+    double e = 0, umax = 0;
+    int n, i, j;
+    c.body_force_x = G;
+    c.dt = 1e-5;
+    f = make_fluid(&c);
+    if (!f) return;
+    for (n = 0; n < 300; ++n) CHECK(rbc_fluid_step(f) == RBC_SUCCESS, "%s", f->msg);
+    for (j = 0; j <= f->ny; ++j)
+        for (i = 0; i < f->nx; ++i) {
+            const double y = j * f->h, exact = G * y * (c.height - y) / (2 * c.viscosity);
+            e = fmax(e, fabs(f->u[j * f->nx + i] - exact));
+            e = fmax(e, fabs(f->v[j * f->nx + i]));
+            umax = fmax(umax, exact);
+        }
+    NOTE("Poiseuille: U_max = %.4f m/s, max |u - exact| / U_max = %.2e", umax, e / umax);
+    CHECK(e <= 1e-8 * umax, "Poiseuille error %.3g", e / umax);
+    rbc_fluid_destroy(f);
+}
+
+/* Decay rate of u = sin(pi y/H): exact nu pi^2/H^2. Backward Euler with the
+   5-point Laplacian gives r = ln(1 + dt nu lam_h)/dt, lam_h = 4/h^2 sin^2(pi h/2H):
+   error O(h^2) + O(dt). */
+static double shear_wave_rate(int ny, double dt, double T)
+{
+    const double H = 20e-6, h = H / ny;
+    rbc_fluid_config c = small_config(10, ny, h);
+    rbc_fluid *f;
+    double a0 = 0, a1 = 0, nrm = 0;
+    int n, j, nsteps = (int)floor(T / dt + 0.5);
+    c.dt = dt;
+    f = make_fluid(&c);
+    if (!f) return 0;
+    for (j = 0; j <= ny; ++j) {
+        int i;
+        for (i = 0; i < 10; ++i) f->u[j * 10 + i] = 1e-3 * sin(RBC__PI * j / ny);
+    }
+    for (j = 0; j <= ny; ++j) a0 += f->u[j * 10] * sin(RBC__PI * j / ny), nrm += pow(sin(RBC__PI * j / ny), 2);
+    for (n = 0; n < nsteps; ++n) CHECK(rbc_fluid_step(f) == RBC_SUCCESS, "%s", f->msg);
+    for (j = 0; j <= ny; ++j) a1 += f->u[j * 10] * sin(RBC__PI * j / ny);
+    (void)nrm;
+    {
+        const double nu = c.viscosity / c.density, lam = 4 / (h * h) * pow(sin(RBC__PI * h / (2 * H)), 2);
+        const double discrete = log(1 + dt * nu * lam) / dt, measured = -log(a1 / a0) / (nsteps * dt);
+        /* the mode is an exact eigenvector of every sub-step: rate to round-off */
+        CHECK(fabs(measured - discrete) <= 1e-9 * discrete, "ny=%d dt=%g: measured %.12g, discrete %.12g", ny,
+              dt, measured, discrete);
+        rbc_fluid_destroy(f);
+        return measured;
+    }
+}
+
+static void test_shear_wave_orders(void)
+{
+    const double H = 20e-6, nu = 1.2e-6, exact = nu * RBC__PI * RBC__PI / (H * H), T = 2e-5;
+    double rh[4], rt[4], oh, ot;
+    int r;
+    for (r = 0; r < 4; ++r) rh[r] = shear_wave_rate(8 << r, 1e-8, T);
+    for (r = 0; r < 4; ++r) rt[r] = shear_wave_rate(64, 1e-6 / (1 << r), T);
+    /* orders from successive differences: the fixed error of the other
+       variable cancels */
+    oh = log2((rh[1] - rh[2]) / (rh[2] - rh[3]));
+    ot = log2((rt[1] - rt[2]) / (rt[2] - rt[3]));
+    NOTE("rate error vs nu pi^2/H^2: h-series %.2e %.2e %.2e %.2e (order %.3f)", rh[0] / exact - 1,
+         rh[1] / exact - 1, rh[2] / exact - 1, rh[3] / exact - 1, oh);
+    NOTE("dt-series %.2e %.2e %.2e %.2e (order %.3f)", rt[0] / exact - 1, rt[1] / exact - 1, rt[2] / exact - 1,
+         rt[3] / exact - 1, ot);
+    CHECK(fabs(oh - 2) < 0.05, "space order %.4f, expected 2", oh);
+    CHECK(fabs(ot - 1) < 0.05, "time order %.4f, expected 1 (backward Euler, Lie splitting)", ot);
+    CHECK(fabs(rh[3] / exact - 1) < 1e-3, "rate at ny=64: %.3g relative error", rh[3] / exact - 1);
+}
+
+/* Walls at rest, no force: the kinetic energy never increases. Runs: a random
+   field; a vortex at the paper's h and dt; the same vortex at a viscosity
+   1000 times lower, where advection (CFL ~ 0.5) and not diffusion dominates
+   a step (cell Reynolds number |u| h / nu ~ 60). */
+static void test_energy_decay(void)
+{
+    int run;
+    for (run = 0; run < 3; ++run) {
+        rbc_fluid_config c = small_config(40, 40, run ? 0.125e-6 : 1e-6);
+        rbc_fluid *f;
+        double e0, e1, emax = 0, worst = -1, cflmax = 0, A;
+        int n, i, j;
+        if (run == 2) c.viscosity = 1.2e-6;
+        f = make_fluid(&c);
+        if (!f) return;
+        if (run == 0) {
+            random_velocity(f, 99, 0.05);
+        } else {
+            /* stream function A sin(2 pi x/L) sin^2(pi y/H), |u| ~ 0.06 m/s */
+            const double L = c.length, H = c.height;
+            A = 0.03 * H / RBC__PI;
+            for (j = 0; j <= f->ny; ++j)
+                for (i = 0; i < f->nx; ++i) {
+                    const double x = i * f->h, y = j * f->h;
+                    f->u[j * f->nx + i] = A * sin(2 * RBC__PI * x / L) * 2 * sin(RBC__PI * y / H) * cos(RBC__PI * y / H) * RBC__PI / H;
+                    f->v[j * f->nx + i] = -A * 2 * RBC__PI / L * cos(2 * RBC__PI * x / L) * pow(sin(RBC__PI * y / H), 2);
+                }
+        }
+        e0 = rbc_fluid_kinetic_energy(f);
+        for (n = 0; n < 300; ++n) {
+            CHECK(rbc_fluid_step(f) == RBC_SUCCESS, "%s", f->msg);
+            e1 = rbc_fluid_kinetic_energy(f);
+            worst = fmax(worst, (e1 - e0) / e0);
+            cflmax = fmax(cflmax, f->stats.cfl);
+            emax = fmax(emax, e1);
+            e0 = e1;
+        }
+        NOTE("%s: largest relative energy change per step %.3e (must be <= 0), max CFL %.2f",
+             run == 0 ? "random" : run == 1 ? "vortex" : "vortex, nu/1000", worst, cflmax);
+        CHECK(worst <= 1e-14, "kinetic energy increased by %.3g relative", worst);
+        rbc_fluid_destroy(f);
+    }
+}
+
+/* Shift the initial field by one coarse cell (2h) in x: the result shifts. */
+static void test_shift_invariance(void)
+{
+    rbc_fluid_config c = small_config(20, 12, 1e-6);
+    rbc_fluid *a, *b;
+    double e = 0, scale;
+    int n, i, j, k;
+    c.wall_speed_bottom = 0.02;
+    c.wall_speed_top = -0.01;
+    c.body_force_x = 1e5;
+    a = make_fluid(&c);
+    b = make_fluid(&c);
+    if (!a || !b) return;
+    random_velocity(a, 17, 0.02);
+    for (j = 0; j <= c.ny; ++j)
+        for (i = 0; i < c.nx; ++i) {
+            const int src = j * c.nx + i, dst = j * c.nx + (i + 2) % c.nx;
+            b->u[dst] = a->u[src];
+            b->v[dst] = a->v[src];
+            a->fx[src] = 1e5 * sin(0.3 * i + j), a->fy[src] = 1e5 * cos(0.7 * i * j);
+            b->fx[dst] = a->fx[src], b->fy[dst] = a->fy[src];
+        }
+    for (n = 0; n < 5; ++n) {
+        CHECK(rbc_fluid_step(a) == RBC_SUCCESS, "%s", a->msg);
+        CHECK(rbc_fluid_step(b) == RBC_SUCCESS, "%s", b->msg);
+    }
+    scale = max_abs(a->u, a->nnode);
+    for (j = 0; j <= c.ny; ++j)
+        for (i = 0; i < c.nx; ++i) {
+            const int src = j * c.nx + i, dst = j * c.nx + (i + 2) % c.nx;
+            e = fmax(e, fabs(a->u[src] - b->u[dst]));
+            e = fmax(e, fabs(a->v[src] - b->v[dst]));
+        }
+    for (k = 0; k < a->ncnode; ++k) {
+        const int I = k % a->ncx, J = k / a->ncx;
+        (void)0;
+        CHECK(fabs(a->p[k] - b->p[J * a->ncx + (I + 1) % a->ncx]) <= 1e-11 * max_abs(a->p, a->ncnode),
+              "pressure at (%d,%d) not shifted", I, J);
+    }
+    NOTE("shifted run differs by %.2e (relative)", e / scale);
+    CHECK(e <= 1e-13 * scale, "shift error %.3g relative", e / scale);
+    rbc_fluid_destroy(a);
+    rbc_fluid_destroy(b);
+}
+
+/* The FFT solver and the banded reference solve the same discrete problems. */
+static void test_fast_vs_reference(void)
+{
+    rbc_fluid_config c = small_config(30, 20, 0.5e-6);
+    rbc_fluid *a, *b;
+    double eu = 0, ep = 0;
+    int n, k;
+    unsigned long long seed = 23;
+    c.wall_speed_bottom = 0.01;
+    c.wall_speed_top = -0.005;
+    c.body_force_x = 2e6;
+    a = make_fluid(&c);
+    c.solver = RBC_SOLVER_BANDED;
+    b = make_fluid(&c);
+    if (!a || !b) return;
+    random_velocity(a, 29, 0.01);
+    for (k = 0; k < a->nnode; ++k) {
+        a->fx[k] = 1e6 * test_rand(&seed), a->fy[k] = 1e6 * test_rand(&seed);
+        b->fx[k] = a->fx[k], b->fy[k] = a->fy[k];
+    }
+    rbc_fluid_set_velocity(b, a->u, a->v);
+    for (n = 0; n < 3; ++n) {
+        CHECK(rbc_fluid_step(a) == RBC_SUCCESS, "%s", a->msg);
+        CHECK(rbc_fluid_step(b) == RBC_SUCCESS, "%s", b->msg);
+        for (k = 0; k < a->nnode; ++k)
+            eu = fmax(eu, fmax(fabs(a->u[k] - b->u[k]), fabs(a->v[k] - b->v[k])) / max_abs(a->u, a->nnode));
+        for (k = 0; k < a->ncnode; ++k) ep = fmax(ep, fabs(a->p[k] - b->p[k]) / max_abs(a->p, a->ncnode));
+    }
+    NOTE("fast vs reference: velocity %.2e, pressure %.2e (relative)", eu, ep);
+    CHECK(eu <= 1e-10, "velocity differs by %.3g", eu);
+    CHECK(ep <= 1e-10, "pressure differs by %.3g", ep);
+    rbc_fluid_destroy(a);
+    rbc_fluid_destroy(b);
+}
+
+/* Every bad config field is refused with a message naming it. */
+static void test_config_validation(void)
+{
+    struct {
+        const char *field;
+        rbc_fluid_config c;
+    } bad[12];
+    int n = 0, i;
+    rbc_fluid *f;
+    char msg[512];
+    for (i = 0; i < 12; ++i) bad[i].c = small_config(20, 20, 1e-6);
+    bad[n].field = "nx", bad[n++].c.nx = 7;
+    bad[n].field = "ny", bad[n++].c.ny = 2;
+    bad[n].field = "length", bad[n++].c.length = -1;
+    bad[n].field = "square", bad[n++].c.height = 30e-6;
+    bad[n].field = "density", bad[n++].c.density = 0;
+    bad[n].field = "viscosity", bad[n++].c.viscosity = NAN;
+    bad[n].field = "dt", bad[n++].c.dt = -1e-6;
+    bad[n].field = "wall_speed_top", bad[n++].c.wall_speed_top = INFINITY;
+    bad[n].field = "cfl_max", bad[n++].c.cfl_max = 0.8;
+    bad[n].field = "max_substeps", bad[n++].c.max_substeps = 0;
+    bad[n].field = "solver", bad[n++].c.solver = (rbc_solver)7;
+    bad[n].field = "body_force", bad[n++].c.body_force_x = NAN;
+    for (i = 0; i < n; ++i) {
+        int rc = rbc_fluid_create(&bad[i].c, NULL, &f, msg, sizeof msg);
+        CHECK(rc == RBC_ERROR_INVALID_ARGUMENT && f == NULL, "%s: rc %d", bad[i].field, rc);
+        CHECK(strstr(msg, bad[i].field) != NULL, "message for %s: %s", bad[i].field, msg);
+    }
+}
+
+#define FLUID_TESTS                                                                    \
+    {"mesh: coarse weights of the fine triangles", test_mesh_weights},                 \
+    {"mesh: divergence and gradient are adjoint", test_div_grad_adjoint},              \
+    {"projection (16): round-off divergence, idempotent", test_projection},           \
+    {"advection (17): order 2 for uniform and shear fields", test_advection_order},     \
+    {"advection (17): constants, CFL bound, sub-step limit", test_advection_constant_and_cfl}, \
+    {"flow: Couette steady state is the linear profile", test_couette},               \
+    {"flow: Poiseuille steady state is the parabola", test_poiseuille},               \
+    {"flow: shear-wave decay rate, orders in h and dt", test_shear_wave_orders},      \
+    {"flow: kinetic energy never increases", test_energy_decay},                     \
+    {"flow: shift by one coarse cell shifts the result", test_shift_invariance},     \
+    {"solver: FFT equals banded reference", test_fast_vs_reference},                \
+    {"config: bad fields are named", test_config_validation},

@@ -1,0 +1,130 @@
+/* rbc_bench - timings of rbc_ib.h, one machine-readable line per measurement.
+
+   Build:  make bench   (or: cc -O2 -I. tools/rbc_bench.c -o rbc_bench -llapack -lblas -lm)
+   Usage:  rbc_bench fluid N [steps] [ref]
+       N      cells per side of the paper's 20 x 20 um box (h = 20 um / N)
+       steps  fluid steps timed (median reported), default 200
+       ref    1: also time the banded reference solver (same run), 0: skip
+   Output:
+       bench fluid_step n=N ms=<median ms per step> ref_ms=<reference or skipped>
+             setup_ms=<create + factorization> mem_mb=<peak library allocation>
+
+   The flow is the paper's Couette set-up (walls at +-5 mm/s, dt = 1 us), so
+   every sub-step does real work. mem_mb is the peak of the bytes the fast
+   solver allocated through the allocator callbacks (the reference is a
+   separate object and not counted there). */
+#define _POSIX_C_SOURCE 199309L
+#define RBC_IB_IMPLEMENTATION
+#include "../rbc_ib.h"
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+typedef struct counter {
+    size_t now, peak;
+} counter;
+
+static void *count_alloc(size_t size, void *user)
+{
+    counter *c = (counter *)user;
+    size_t *p = (size_t *)malloc(size + 16);
+    if (!p) return NULL;
+    p[0] = size;
+    c->now += size;
+    if (c->now > c->peak) c->peak = c->now;
+    return (char *)p + 16;
+}
+
+static void count_free(void *ptr, void *user)
+{
+    counter *c = (counter *)user;
+    size_t *p = (size_t *)((char *)ptr - 16);
+    c->now -= p[0];
+    free(p);
+}
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return 1e3 * ts.tv_sec + 1e-6 * ts.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* median ms per step over `steps` steps (after 3 warm-up steps) */
+static int time_steps(rbc_fluid *f, int steps, double *median)
+{
+    double *t = (double *)malloc(sizeof(double) * (size_t)steps);
+    int n;
+    if (!t) return 1;
+    for (n = 0; n < 3; ++n)
+        if (rbc_fluid_step(f) != RBC_SUCCESS) return fprintf(stderr, "%s\n", rbc_fluid_message(f)), free(t), 1;
+    for (n = 0; n < steps; ++n) {
+        const double t0 = now_ms();
+        if (rbc_fluid_step(f) != RBC_SUCCESS) return fprintf(stderr, "%s\n", rbc_fluid_message(f)), free(t), 1;
+        t[n] = now_ms() - t0;
+    }
+    qsort(t, (size_t)steps, sizeof(double), cmp_double);
+    *median = t[steps / 2];
+    free(t);
+    return 0;
+}
+
+static rbc_fluid_config box(int n, rbc_solver solver)
+{
+    rbc_fluid_config c = rbc_fluid_config_init(); /* 20 x 20 um, dt = 1 us */
+    c.nx = c.ny = n;
+    c.wall_speed_bottom = 5e-3;
+    c.wall_speed_top = -5e-3;
+    c.solver = solver;
+    return c;
+}
+
+int main(int argc, char **argv)
+{
+    int n, steps = 200, ref = 1;
+    rbc_fluid_config c;
+    rbc_fluid *f;
+    counter cnt = {0, 0};
+    rbc_allocator a;
+    char msg[512], refbuf[64];
+    double t0, setup, ms, ref_ms = 0;
+    if (argc < 3 || strcmp(argv[1], "fluid") != 0) {
+        fprintf(stderr, "usage: %s fluid N [steps] [ref]\n", argv[0]);
+        return 2;
+    }
+    n = atoi(argv[2]);
+    if (argc > 3) steps = atoi(argv[3]);
+    if (argc > 4) ref = atoi(argv[4]);
+    if (steps < 1) steps = 1;
+    a.alloc = count_alloc;
+    a.free = count_free;
+    a.user = &cnt;
+    c = box(n, RBC_SOLVER_FFT);
+    t0 = now_ms();
+    if (rbc_fluid_create(&c, &a, &f, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
+    setup = now_ms() - t0;
+    if (time_steps(f, steps, &ms)) return 1;
+    rbc_fluid_destroy(f);
+    strcpy(refbuf, "skipped");
+    if (ref) {
+        rbc_fluid *r;
+        int rsteps = steps > 20 ? 20 : steps;
+        c = box(n, RBC_SOLVER_BANDED);
+        t0 = now_ms();
+        if (rbc_fluid_create(&c, NULL, &r, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
+        fprintf(stderr, "reference n=%d: factorization %.0f ms\n", n, now_ms() - t0);
+        if (time_steps(r, rsteps, &ref_ms)) return 1;
+        rbc_fluid_destroy(r);
+        sprintf(refbuf, "%.3f", ref_ms);
+    }
+    printf("bench fluid_step n=%d ms=%.4f ref_ms=%s setup_ms=%.1f mem_mb=%.1f\n", n, ms, refbuf, setup,
+           cnt.peak / 1048576.0);
+    return 0;
+}
