@@ -250,6 +250,28 @@ RBC_IB_DEF const char *rbc_fluid_message(const rbc_fluid *fluid);
 
 #define RBC__PI 3.14159265358979323846
 
+#ifdef __cplusplus
+#define RBC__RESTRICT __restrict
+#else
+#define RBC__RESTRICT restrict
+#endif
+#if defined(__GNUC__) || defined(__clang__)
+#define RBC__INLINE static inline __attribute__((always_inline))
+#else
+#define RBC__INLINE static inline
+#endif
+/* The loops marked RBC__IVDEP read and write distinct rows (of one buffer or
+   of several) element by element: no iteration depends on another. Saying so lets the
+   compiler vectorize them without run-time alias checks. */
+#if defined(__clang__)
+#define RBC__IVDEP _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__) && (__GNUC__ * 100 + __GNUC_MINOR__) >= 409
+#define RBC__IVDEP _Pragma("GCC ivdep")
+#else
+#define RBC__IVDEP
+#endif
+
+
 /* >>lapack ---------------------------------------------------------------
    The few LAPACK routines used, declared here so that no LAPACKE header is
    needed. Complex arrays are passed as interleaved (re, im) doubles, which is
@@ -346,8 +368,9 @@ static double *rbc__alloc_doubles(const rbc__mem *m, size_t n)
        X_{p k1 + t} = sum_{j1} w_{m_s}^{j1 k1} [ w_n^{j1 t} sum_r x_{j1 + m_s r} w_p^{r t} ]
    so one radix-p pass (a length-p DFT, then the twiddle w_n^{j1 t}) turns one
    length-n problem into p length-m_s problems, written out already in the
-   order the next pass reads (no bit reversal). Radices 4, 2, 3, 5 have their
-   own butterflies; any other prime uses the direct O(p^2) one. */
+   order the next pass reads (no bit reversal). Radices 8, 4, 2, 3, 5 have their
+   own butterflies, the twiddles applied before the store; any other prime
+   uses the direct O(p^2) one. */
 #define RBC__FFT_MAX_STAGES 40
 #define RBC__FFT_MAX_DIRECT 64 /* largest prime radix with pointer tables */
 
@@ -367,7 +390,8 @@ static int rbc__fft_init(rbc__fft *f, int n, const rbc__mem *m)
     f->n = n;
     while (rest > 1) {
         int p;
-        if (rest % 4 == 0) p = 4;
+        if (rest % 8 == 0) p = 8;
+        else if (rest % 4 == 0) p = 4;
         else if (rest % 2 == 0) p = 2;
         else if (rest % 3 == 0) p = 3;
         else if (rest % 5 == 0) p = 5;
@@ -416,6 +440,7 @@ static void rbc__fft_free(rbc__fft *f, const rbc__mem *m)
 static void rbc__cmul_rows(double *yr, double *yi, double c, double s, int m)
 {
     int j;
+    RBC__IVDEP
     for (j = 0; j < m; ++j) {
         double a = yr[j], b = yi[j];
         yr[j] = a * c - b * s;
@@ -423,123 +448,192 @@ static void rbc__cmul_rows(double *yr, double *yi, double c, double s, int m)
     }
 }
 
-/* sg = -1 forward, +1 inverse. in[r], out[t] point at element rows. */
+/* store x * w to (or, oi)[j] */
+#define RBC__TWSTORE(or_, oi, j, xr, xi, w)                \
+    do {                                                  \
+        const double tr_ = (xr), ti_ = (xi);              \
+        (or_)[j] = tr_ * (w)[0] - ti_ * (w)[1];           \
+        (oi)[j] = tr_ * (w)[1] + ti_ * (w)[0];            \
+    } while (0)
+
+/* One radix-p butterfly on m-vectors, the twiddles w_n^{pp t} applied before
+   the store. sg = -1 forward, +1 inverse. in[r], out[t] point at element
+   rows (real row, imaginary row ld further). tw holds (cos, sin) of the
+   p-1 twiddles; w[t] is (cos, sg sin). */
 static void rbc__bfly(int p, double *const *in, double *const *out, const double *tw, double sg,
-                      int m)
+                      int m, int ld)
 {
+    double w[8][2];
     int j, r, t;
+    for (t = 1; t < p && t < 8; ++t) {
+        w[t][0] = tw[2 * (t - 1)];
+        w[t][1] = sg * tw[2 * (t - 1) + 1];
+    }
     if (p == 2) {
-        double *ar = in[0], *ai = in[0] + m, *br = in[1], *bi = in[1] + m;
-        double *o0r = out[0], *o0i = out[0] + m, *o1r = out[1], *o1i = out[1] + m;
+        const double *RBC__RESTRICT ar = in[0], *RBC__RESTRICT ai = in[0] + ld;
+        const double *RBC__RESTRICT br = in[1], *RBC__RESTRICT bi = in[1] + ld;
+        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ld;
+        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ld;
+        RBC__IVDEP
         for (j = 0; j < m; ++j) {
-            double xr = ar[j], xi = ai[j], yr = br[j], yi = bi[j];
-            o0r[j] = xr + yr;
-            o0i[j] = xi + yi;
-            o1r[j] = xr - yr;
-            o1i[j] = xi - yi;
+            o0r[j] = ar[j] + br[j];
+            o0i[j] = ai[j] + bi[j];
+            RBC__TWSTORE(o1r, o1i, j, ar[j] - br[j], ai[j] - bi[j], w[1]);
         }
     } else if (p == 4) {
-        /* w_4 = -+ i:  X1 = a0 + sg i a1 - a2 - sg i a3 (sg=-1: a0 - i a1 ...) */
-        double *a0r = in[0], *a0i = in[0] + m, *a1r = in[1], *a1i = in[1] + m;
-        double *a2r = in[2], *a2i = in[2] + m, *a3r = in[3], *a3i = in[3] + m;
-        double *o0r = out[0], *o0i = out[0] + m, *o1r = out[1], *o1i = out[1] + m;
-        double *o2r = out[2], *o2i = out[2] + m, *o3r = out[3], *o3i = out[3] + m;
+        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ld;
+        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ld;
+        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ld;
+        const double *RBC__RESTRICT a3r = in[3], *RBC__RESTRICT a3i = in[3] + ld;
+        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ld;
+        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ld;
+        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ld;
+        double *RBC__RESTRICT o3r = out[3], *RBC__RESTRICT o3i = out[3] + ld;
+        RBC__IVDEP
         for (j = 0; j < m; ++j) {
-            double s02r = a0r[j] + a2r[j], s02i = a0i[j] + a2i[j];
-            double d02r = a0r[j] - a2r[j], d02i = a0i[j] - a2i[j];
-            double s13r = a1r[j] + a3r[j], s13i = a1i[j] + a3i[j];
-            double d13r = a1r[j] - a3r[j], d13i = a1i[j] - a3i[j];
-            /* sg i (a1 - a3) = (-sg d13i, sg d13r) */
+            const double s02r = a0r[j] + a2r[j], s02i = a0i[j] + a2i[j];
+            const double d02r = a0r[j] - a2r[j], d02i = a0i[j] - a2i[j];
+            const double s13r = a1r[j] + a3r[j], s13i = a1i[j] + a3i[j];
+            const double d13r = a1r[j] - a3r[j], d13i = a1i[j] - a3i[j];
+            /* w_4 = sg i:  X1 = d02 + sg i d13,  X3 = d02 - sg i d13 */
             o0r[j] = s02r + s13r;
             o0i[j] = s02i + s13i;
-            o2r[j] = s02r - s13r;
-            o2i[j] = s02i - s13i;
-            o1r[j] = d02r - sg * d13i;
-            o1i[j] = d02i + sg * d13r;
-            o3r[j] = d02r + sg * d13i;
-            o3i[j] = d02i - sg * d13r;
+            RBC__TWSTORE(o1r, o1i, j, d02r - sg * d13i, d02i + sg * d13r, w[1]);
+            RBC__TWSTORE(o2r, o2i, j, s02r - s13r, s02i - s13i, w[2]);
+            RBC__TWSTORE(o3r, o3i, j, d02r + sg * d13i, d02i - sg * d13r, w[3]);
+        }
+    } else if (p == 8) {
+        /* two length-4 DFTs of the even and odd inputs, E and O, then
+           X_t = E_t + w_8^t O_t, X_{t+4} = E_t - w_8^t O_t, w_8 = c (1 + sg i) */
+        const double c = 0.70710678118654752440;
+        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ld;
+        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ld;
+        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ld;
+        const double *RBC__RESTRICT a3r = in[3], *RBC__RESTRICT a3i = in[3] + ld;
+        const double *RBC__RESTRICT a4r = in[4], *RBC__RESTRICT a4i = in[4] + ld;
+        const double *RBC__RESTRICT a5r = in[5], *RBC__RESTRICT a5i = in[5] + ld;
+        const double *RBC__RESTRICT a6r = in[6], *RBC__RESTRICT a6i = in[6] + ld;
+        const double *RBC__RESTRICT a7r = in[7], *RBC__RESTRICT a7i = in[7] + ld;
+        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ld;
+        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ld;
+        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ld;
+        double *RBC__RESTRICT o3r = out[3], *RBC__RESTRICT o3i = out[3] + ld;
+        double *RBC__RESTRICT o4r = out[4], *RBC__RESTRICT o4i = out[4] + ld;
+        double *RBC__RESTRICT o5r = out[5], *RBC__RESTRICT o5i = out[5] + ld;
+        double *RBC__RESTRICT o6r = out[6], *RBC__RESTRICT o6i = out[6] + ld;
+        double *RBC__RESTRICT o7r = out[7], *RBC__RESTRICT o7i = out[7] + ld;
+        RBC__IVDEP
+        for (j = 0; j < m; ++j) {
+            const double s04r = a0r[j] + a4r[j], s04i = a0i[j] + a4i[j];
+            const double d04r = a0r[j] - a4r[j], d04i = a0i[j] - a4i[j];
+            const double s26r = a2r[j] + a6r[j], s26i = a2i[j] + a6i[j];
+            const double d26r = a2r[j] - a6r[j], d26i = a2i[j] - a6i[j];
+            const double s15r = a1r[j] + a5r[j], s15i = a1i[j] + a5i[j];
+            const double d15r = a1r[j] - a5r[j], d15i = a1i[j] - a5i[j];
+            const double s37r = a3r[j] + a7r[j], s37i = a3i[j] + a7i[j];
+            const double d37r = a3r[j] - a7r[j], d37i = a3i[j] - a7i[j];
+            const double e0r = s04r + s26r, e0i = s04i + s26i, e2r = s04r - s26r, e2i = s04i - s26i;
+            const double e1r = d04r - sg * d26i, e1i = d04i + sg * d26r;
+            const double e3r = d04r + sg * d26i, e3i = d04i - sg * d26r;
+            const double f0r = s15r + s37r, f0i = s15i + s37i, f2r = s15r - s37r, f2i = s15i - s37i;
+            const double f1r = d15r - sg * d37i, f1i = d15i + sg * d37r;
+            const double f3r = d15r + sg * d37i, f3i = d15i - sg * d37r;
+            /* w8 O1 = c (f1r - sg f1i, f1i + sg f1r); w8^2 O2 = sg i O2;
+               w8^3 O3 = c (-f3r - sg f3i, -f3i + sg f3r) */
+            const double g1r = c * (f1r - sg * f1i), g1i = c * (f1i + sg * f1r);
+            const double g2r = -sg * f2i, g2i = sg * f2r;
+            const double g3r = c * (-f3r - sg * f3i), g3i = c * (-f3i + sg * f3r);
+            o0r[j] = e0r + f0r;
+            o0i[j] = e0i + f0i;
+            RBC__TWSTORE(o4r, o4i, j, e0r - f0r, e0i - f0i, w[4]);
+            RBC__TWSTORE(o1r, o1i, j, e1r + g1r, e1i + g1i, w[1]);
+            RBC__TWSTORE(o5r, o5i, j, e1r - g1r, e1i - g1i, w[5]);
+            RBC__TWSTORE(o2r, o2i, j, e2r + g2r, e2i + g2i, w[2]);
+            RBC__TWSTORE(o6r, o6i, j, e2r - g2r, e2i - g2i, w[6]);
+            RBC__TWSTORE(o3r, o3i, j, e3r + g3r, e3i + g3i, w[3]);
+            RBC__TWSTORE(o7r, o7i, j, e3r - g3r, e3i - g3i, w[7]);
         }
     } else if (p == 3) {
         const double s3 = sg * 0.86602540378443864676; /* sg sin(2 pi/3) */
-        double *a0r = in[0], *a0i = in[0] + m, *a1r = in[1], *a1i = in[1] + m;
-        double *a2r = in[2], *a2i = in[2] + m;
-        double *o0r = out[0], *o0i = out[0] + m, *o1r = out[1], *o1i = out[1] + m;
-        double *o2r = out[2], *o2i = out[2] + m;
+        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ld;
+        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ld;
+        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ld;
+        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ld;
+        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ld;
+        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ld;
+        RBC__IVDEP
         for (j = 0; j < m; ++j) {
-            double t1r = a1r[j] + a2r[j], t1i = a1i[j] + a2i[j];
-            double t2r = a1r[j] - a2r[j], t2i = a1i[j] - a2i[j];
-            double br = a0r[j] - 0.5 * t1r, bi = a0i[j] - 0.5 * t1i;
+            const double t1r = a1r[j] + a2r[j], t1i = a1i[j] + a2i[j];
+            const double t2r = a1r[j] - a2r[j], t2i = a1i[j] - a2i[j];
+            const double br = a0r[j] - 0.5 * t1r, bi = a0i[j] - 0.5 * t1i;
             o0r[j] = a0r[j] + t1r;
             o0i[j] = a0i[j] + t1i;
             /* X1 = b + i s3 t2, X2 = b - i s3 t2 */
-            o1r[j] = br - s3 * t2i;
-            o1i[j] = bi + s3 * t2r;
-            o2r[j] = br + s3 * t2i;
-            o2i[j] = bi - s3 * t2r;
+            RBC__TWSTORE(o1r, o1i, j, br - s3 * t2i, bi + s3 * t2r, w[1]);
+            RBC__TWSTORE(o2r, o2i, j, br + s3 * t2i, bi - s3 * t2r, w[2]);
         }
     } else if (p == 5) {
         const double c1 = 0.30901699437494742410, c2 = -0.80901699437494742410;
         const double s1 = sg * 0.95105651629515357212, s2 = sg * 0.58778525229247312917;
-        double *a0r = in[0], *a0i = in[0] + m, *a1r = in[1], *a1i = in[1] + m;
-        double *a2r = in[2], *a2i = in[2] + m, *a3r = in[3], *a3i = in[3] + m;
-        double *a4r = in[4], *a4i = in[4] + m;
-        double *o0r = out[0], *o0i = out[0] + m, *o1r = out[1], *o1i = out[1] + m;
-        double *o2r = out[2], *o2i = out[2] + m, *o3r = out[3], *o3i = out[3] + m;
-        double *o4r = out[4], *o4i = out[4] + m;
+        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ld;
+        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ld;
+        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ld;
+        const double *RBC__RESTRICT a3r = in[3], *RBC__RESTRICT a3i = in[3] + ld;
+        const double *RBC__RESTRICT a4r = in[4], *RBC__RESTRICT a4i = in[4] + ld;
+        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ld;
+        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ld;
+        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ld;
+        double *RBC__RESTRICT o3r = out[3], *RBC__RESTRICT o3i = out[3] + ld;
+        double *RBC__RESTRICT o4r = out[4], *RBC__RESTRICT o4i = out[4] + ld;
+        RBC__IVDEP
         for (j = 0; j < m; ++j) {
-            double t1r = a1r[j] + a4r[j], t1i = a1i[j] + a4i[j];
-            double t2r = a2r[j] + a3r[j], t2i = a2i[j] + a3i[j];
-            double t3r = a1r[j] - a4r[j], t3i = a1i[j] - a4i[j];
-            double t4r = a2r[j] - a3r[j], t4i = a2i[j] - a3i[j];
-            double b1r = a0r[j] + c1 * t1r + c2 * t2r, b1i = a0i[j] + c1 * t1i + c2 * t2i;
-            double b2r = a0r[j] + c2 * t1r + c1 * t2r, b2i = a0i[j] + c2 * t1i + c1 * t2i;
-            double d1r = s1 * t3r + s2 * t4r, d1i = s1 * t3i + s2 * t4i;
-            double d2r = s2 * t3r - s1 * t4r, d2i = s2 * t3i - s1 * t4i;
+            const double t1r = a1r[j] + a4r[j], t1i = a1i[j] + a4i[j];
+            const double t2r = a2r[j] + a3r[j], t2i = a2i[j] + a3i[j];
+            const double t3r = a1r[j] - a4r[j], t3i = a1i[j] - a4i[j];
+            const double t4r = a2r[j] - a3r[j], t4i = a2i[j] - a3i[j];
+            const double b1r = a0r[j] + c1 * t1r + c2 * t2r, b1i = a0i[j] + c1 * t1i + c2 * t2i;
+            const double b2r = a0r[j] + c2 * t1r + c1 * t2r, b2i = a0i[j] + c2 * t1i + c1 * t2i;
+            const double d1r = s1 * t3r + s2 * t4r, d1i = s1 * t3i + s2 * t4i;
+            const double d2r = s2 * t3r - s1 * t4r, d2i = s2 * t3i - s1 * t4i;
             o0r[j] = a0r[j] + t1r + t2r;
             o0i[j] = a0i[j] + t1i + t2i;
             /* X1 = b1 + i d1, X4 = b1 - i d1, X2 = b2 + i d2, X3 = b2 - i d2 */
-            o1r[j] = b1r - d1i;
-            o1i[j] = b1i + d1r;
-            o4r[j] = b1r + d1i;
-            o4i[j] = b1i - d1r;
-            o2r[j] = b2r - d2i;
-            o2i[j] = b2i + d2r;
-            o3r[j] = b2r + d2i;
-            o3i[j] = b2i - d2r;
+            RBC__TWSTORE(o1r, o1i, j, b1r - d1i, b1i + d1r, w[1]);
+            RBC__TWSTORE(o4r, o4i, j, b1r + d1i, b1i - d1r, w[4]);
+            RBC__TWSTORE(o2r, o2i, j, b2r - d2i, b2i + d2r, w[2]);
+            RBC__TWSTORE(o3r, o3i, j, b2r + d2i, b2i - d2r, w[3]);
         }
     } else {
         /* direct length-p DFT for a prime p > 5 */
         for (t = 0; t < p; ++t) {
-            double *or_ = out[t], *oi = out[t] + m;
+            double *or_ = out[t], *oi = out[t] + ld;
             memcpy(or_, in[0], (size_t)m * sizeof(double));
-            memcpy(oi, in[0] + m, (size_t)m * sizeof(double));
+            memcpy(oi, in[0] + ld, (size_t)m * sizeof(double));
             for (r = 1; r < p; ++r) {
                 long e = ((long)r * t) % p;
                 double c = cos(2.0 * RBC__PI * (double)e / p), s = sg * sin(2.0 * RBC__PI * (double)e / p);
-                const double *ar = in[r], *ai = in[r] + m;
+                const double *ar = in[r], *ai = in[r] + ld;
+                RBC__IVDEP
                 for (j = 0; j < m; ++j) {
                     or_[j] += ar[j] * c - ai[j] * s;
                     oi[j] += ar[j] * s + ai[j] * c;
                 }
             }
+            if (t > 0) rbc__cmul_rows(or_, oi, tw[2 * (t - 1)], sg * tw[2 * (t - 1) + 1], m);
         }
-    }
-    /* twiddles w_n^{pp t}, t >= 1 */
-    for (t = 1; t < p; ++t) {
-        double c = tw[2 * (t - 1)], s = sg * tw[2 * (t - 1) + 1];
-        if (c != 1.0 || s != 0.0) rbc__cmul_rows(out[t], out[t] + m, c, s, m);
     }
 }
 
-/* Transform the n elements in x (each 2*m doubles); y is scratch of the same
-   size. inverse = 0: exp(-i...), 1: exp(+i...), unnormalized. */
-static void rbc__fft_run(const rbc__fft *f, double *x, double *y, int m, int inverse)
+/* Transform the n elements in x; element e has its real row at x + 2 ld e
+   and its imaginary row ld further, m <= ld values each; y is scratch of the
+   same size. inverse = 0: exp(-i...), 1: exp(+i...), unnormalized. */
+static void rbc__fft_run(const rbc__fft *f, double *x, double *y, int m, int ld, int inverse)
 {
     double *src = x, *dst = y, *tmp;
     double *in[RBC__FFT_MAX_DIRECT], *out[RBC__FFT_MAX_DIRECT];
     int ns = f->n, s = 1, st, pp, q, r, t, j;
     const double sg = inverse ? 1.0 : -1.0;
-    const size_t el = (size_t)2 * m;
+    const size_t el = (size_t)2 * ld;
     for (st = 0; st < f->nstages; ++st) {
         const int p = f->radix[st], ms = ns / p;
         const double *tw = f->cs + f->off[st];
@@ -550,7 +644,7 @@ static void rbc__fft_run(const rbc__fft *f, double *x, double *y, int m, int inv
                         in[r] = src + el * (size_t)(q + s * (pp + r * ms));
                         out[r] = dst + el * (size_t)(q + s * (p * pp + r));
                     }
-                    rbc__bfly(p, in, out, tw + 2 * pp * (p - 1), sg, m);
+                    rbc__bfly(p, in, out, tw + 2 * pp * (p - 1), sg, m, ld);
                     continue;
                 }
                 /* a prime factor larger than the pointer tables: the same
@@ -564,13 +658,13 @@ static void rbc__fft_run(const rbc__fft *f, double *x, double *y, int m, int inv
                         const double c = cos(2.0 * RBC__PI * (double)e / p);
                         const double sn = sg * sin(2.0 * RBC__PI * (double)e / p);
                         for (j = 0; j < m; ++j) {
-                            o[j] += a[j] * c - a[j + m] * sn;
-                            o[j + m] += a[j] * sn + a[j + m] * c;
+                            o[j] += a[j] * c - a[j + ld] * sn;
+                            o[j + ld] += a[j] * sn + a[j + ld] * c;
                         }
                     }
                     if (t > 0) {
                         const double *w = tw + 2 * (pp * (p - 1) + t - 1);
-                        rbc__cmul_rows(o, o + m, w[0], sg * w[1], m);
+                        rbc__cmul_rows(o, o + ld, w[0], sg * w[1], m);
                     }
                 }
             }
@@ -581,6 +675,88 @@ static void rbc__fft_run(const rbc__fft *f, double *x, double *y, int m, int inv
         dst = tmp;
     }
     if (src != x) memcpy(x, src, el * (size_t)f->n * sizeof(double));
+}
+
+/* >>band_solves ------------------------------------------------------------
+   Factorizations come from LAPACK (dpttrf, zpbtrf) once per run. The solves
+   are done here: LAPACK's dpttrs/zpbtrs sweep one right-hand side at a time,
+   a chain of dependent multiply-adds whose latency, not the arithmetic, sets
+   the cost. Sweeping several independent systems in lockstep, with the
+   pivots inverted once, gives the same operations in the same order per
+   system (so the same result to the last bit as a plain sweep) at a fraction
+   of the time. tests/ check them against dpttrs and zpbtrs. (The
+   tridiagonal sweep, over all Fourier modes at once, is in >>diffusion.) */
+/* U^H U x = b for nk Hermitian pentadiagonal systems at once (zpbtrf 'U',
+   kd = 2; U(J,J) real > 0). Factors laid out [J][k]: u1 = U(J-1,J),
+   u2 = U(J-2,J) (re, im), invd = 1/U(J,J); x and b as [J][re/im][k]:
+       y_J = (b_J - conj(u1_J) y_{J-1} - conj(u2_J) y_{J-2}) / U_JJ
+       x_J = (y_J - u1_{J+1} x_{J+1} - u2_{J+2} x_{J+2}) / U_JJ            */
+static void rbc__chol5_sweep_modes(int n, int nk, double *RBC__RESTRICT x, const double *RBC__RESTRICT u1r,
+                                   const double *RBC__RESTRICT u1i, const double *RBC__RESTRICT u2r,
+                                   const double *RBC__RESTRICT u2i, const double *RBC__RESTRICT invd)
+{
+    const size_t row = (size_t)2 * nk;
+    int J, k;
+    for (J = 0; J < n; ++J) {
+        double *xr = x + row * J, *xi = xr + nk;
+        const double *id = invd + (size_t)nk * J;
+        if (J >= 2) {
+            const double *pr = xr - row, *pi = xi - row, *qr = xr - 2 * row, *qi = xi - 2 * row;
+            const double *ar = u1r + (size_t)nk * J, *ai = u1i + (size_t)nk * J;
+            const double *br = u2r + (size_t)nk * J, *bi = u2i + (size_t)nk * J;
+            RBC__IVDEP
+            for (k = 0; k < nk; ++k) {
+                const double yr = xr[k] - (ar[k] * pr[k] + ai[k] * pi[k]) - (br[k] * qr[k] + bi[k] * qi[k]);
+                const double yi = xi[k] - (ar[k] * pi[k] - ai[k] * pr[k]) - (br[k] * qi[k] - bi[k] * qr[k]);
+                xr[k] = yr * id[k];
+                xi[k] = yi * id[k];
+            }
+        } else if (J == 1) {
+            const double *pr = xr - row, *pi = xi - row;
+            const double *ar = u1r + (size_t)nk * J, *ai = u1i + (size_t)nk * J;
+            for (k = 0; k < nk; ++k) {
+                const double yr = xr[k] - (ar[k] * pr[k] + ai[k] * pi[k]);
+                const double yi = xi[k] - (ar[k] * pi[k] - ai[k] * pr[k]);
+                xr[k] = yr * id[k];
+                xi[k] = yi * id[k];
+            }
+        } else {
+            for (k = 0; k < nk; ++k) {
+                xr[k] *= id[k];
+                xi[k] *= id[k];
+            }
+        }
+    }
+    for (J = n - 1; J >= 0; --J) {
+        double *xr = x + row * J, *xi = xr + nk;
+        const double *id = invd + (size_t)nk * J;
+        if (J + 2 < n) {
+            const double *pr = xr + row, *pi = xi + row, *qr = xr + 2 * row, *qi = xi + 2 * row;
+            const double *ar = u1r + (size_t)nk * (J + 1), *ai = u1i + (size_t)nk * (J + 1);
+            const double *br = u2r + (size_t)nk * (J + 2), *bi = u2i + (size_t)nk * (J + 2);
+            RBC__IVDEP
+            for (k = 0; k < nk; ++k) {
+                const double yr = xr[k] - (ar[k] * pr[k] - ai[k] * pi[k]) - (br[k] * qr[k] - bi[k] * qi[k]);
+                const double yi = xi[k] - (ar[k] * pi[k] + ai[k] * pr[k]) - (br[k] * qi[k] + bi[k] * qr[k]);
+                xr[k] = yr * id[k];
+                xi[k] = yi * id[k];
+            }
+        } else if (J + 1 < n) {
+            const double *pr = xr + row, *pi = xi + row;
+            const double *ar = u1r + (size_t)nk * (J + 1), *ai = u1i + (size_t)nk * (J + 1);
+            for (k = 0; k < nk; ++k) {
+                const double yr = xr[k] - (ar[k] * pr[k] - ai[k] * pi[k]);
+                const double yi = xi[k] - (ar[k] * pi[k] + ai[k] * pr[k]);
+                xr[k] = yr * id[k];
+                xi[k] = yi * id[k];
+            }
+        } else {
+            for (k = 0; k < nk; ++k) {
+                xr[k] *= id[k];
+                xi[k] *= id[k];
+            }
+        }
+    }
 }
 
 /* >>fluid ----------------------------------------------------------------
@@ -607,16 +783,20 @@ struct rbc_fluid {
     double *u, *v, *p;  /* velocity (fine), pressure (coarse)                   */
     double *fx, *fy;    /* user/IB force density at fine nodes, N/m^3           */
     double *w[8];       /* fine work arrays                                     */
+    double *advect_tb;  /* advection corner contributions, 2 rows x 8 x nx      */
+    double *proj_cs;    /* divergence corner sums, 4 x coarse squares           */
     double *cwork;      /* coarse work: 2 * ncnode                              */
     double *zbuf[2];    /* FFT buffers: max(2 nx (ny-1), 2 ncx ncy) doubles     */
-    /* coarse-triangle weights of the 8 fine triangles of a 2h-square          */
-    double tri_w[8][4];
     /* projection operator S in stencil form: s[J][dJ+2][dI+2] = S((dI,J+dJ),(0,J)) */
     double *stencil;
     /* fast solver */
     rbc__fft fft_fine, fft_coarse;
     double *proj_ab;     /* zpbtrf factors, modes 0..ncx/2, (3 x ncy) complex   */
-    double *diff_d, *diff_e; /* dpttrf factors, modes 0..nx/2                   */
+    double *proj_invd;   /* 1/U(J,J), laid out [J][k]                              */
+    double *proj_u;      /* U(J-1,J) re, im, U(J-2,J) re, im, each [J][k]          */
+    size_t proj_ustride; /* ncy * (ncx/2 + 1)                                      */
+    double *diff_d, *diff_e; /* dpttrf factors, modes 0..nx/2                       */
+    double *diff_ek, *diff_invd; /* e and 1/d laid out [j][k] for all nx modes     */
     /* reference solver */
     double *ref_proj_ab, *ref_diff_ab, *ref_rhs;
     int ref_proj_kd, ref_diff_kd;
@@ -709,6 +889,13 @@ static int rbc__check_config(const rbc_fluid_config *c, char *msg, size_t n)
    so B needs q at the 8 centroids: the barycentric coordinates of the
    centroid in its coarse triangle, weights to the coarse corners
    A = (I,J), B = (I+1,J), C = (I,J+1), D = (I+1,J+1). Index t = 2*(2 dj + di) + upper. */
+static const double rbc__tri_w[8][4] = {
+    /* t = 2*(2 dj + di) + upper; corners A, B, C, D (equal to rbc__mesh_weights,
+       tests/ check it; as constants the compiler folds the zero weights) */
+    {2.0 / 3, 1.0 / 6, 0, 1.0 / 6}, {2.0 / 3, 0, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 0, 1.0 / 6},
+    {1.0 / 3, 1.0 / 3, 0, 1.0 / 3}, {1.0 / 3, 0, 1.0 / 3, 1.0 / 3}, {1.0 / 6, 0, 2.0 / 3, 1.0 / 6},
+    {1.0 / 6, 1.0 / 6, 0, 2.0 / 3}, {1.0 / 6, 0, 1.0 / 6, 2.0 / 3}};
+
 static void rbc__mesh_weights(double w[8][4])
 {
     int di, dj, up;
@@ -734,72 +921,112 @@ static void rbc__mesh_weights(double w[8][4])
 
 /* d = B(u, v): d_I = sum_T |T| div(u)_T q_I(centroid_T).
    On L (a,b,d): du/dx = (u_b - u_a)/h, dv/dy = (v_d - v_b)/h.
-   On U (a,d,c): du/dx = (u_d - u_c)/h, dv/dy = (v_c - v_a)/h.  |T| = h^2/2. */
+   On U (a,d,c): du/dx = (u_d - u_c)/h, dv/dy = (v_c - v_a)/h.  |T| = h^2/2.
+   Two passes, both plain loops: (1) each coarse square sums its 8 fine
+   triangles into its 4 corners (cs[c], c = A, B, C, D); (2) each coarse node
+   gathers the corners of the (up to) 4 squares around it. */
+RBC__INLINE void rbc__div_square(const rbc_fluid *f, const double *RBC__RESTRICT u,
+                                 const double *RBC__RESTRICT v, double *RBC__RESTRICT cs, size_t ncs,
+                                 size_t sq, int I, int J, int last)
+{
+    const int nx = f->nx;
+    const double half_h = 0.5 * f->h; /* |T| / h */
+    double sA = 0, sB = 0, sC = 0, sD = 0;
+    int k;
+    for (k = 0; k < 4; ++k) {
+        const int di = k & 1, dj = k >> 1;
+        const int fi = 2 * I + di, fj = 2 * J + dj;
+        const int fi1 = (last && di) ? 0 : fi + 1; /* periodic wrap of the last column */
+        const size_t a = (size_t)fj * nx + fi, b = (size_t)fj * nx + fi1, c = a + nx, dd = b + nx;
+        const double divL = half_h * ((u[b] - u[a]) + (v[dd] - v[b]));
+        const double divU = half_h * ((u[dd] - u[c]) + (v[c] - v[a]));
+        const double *wL = rbc__tri_w[2 * k], *wU = rbc__tri_w[2 * k + 1];
+        sA += wL[0] * divL + wU[0] * divU;
+        sB += wL[1] * divL + wU[1] * divU;
+        sC += wL[2] * divL + wU[2] * divU;
+        sD += wL[3] * divL + wU[3] * divU;
+    }
+    cs[sq] = sA;
+    cs[ncs + sq] = sB;
+    cs[2 * ncs + sq] = sC;
+    cs[3 * ncs + sq] = sD;
+}
+
 static void rbc__apply_div(const rbc_fluid *f, const double *u, const double *v, double *d)
 {
-    const int nx = f->nx, ncx = f->ncx, ncj = f->ncy - 1;
-    const double half_h = 0.5 * f->h; /* |T| / h */
-    int I, J, k;
-    memset(d, 0, (size_t)f->ncnode * sizeof(double));
-    for (J = 0; J < ncj; ++J)
-        for (I = 0; I < ncx; ++I) {
-            const int I1 = I + 1 == ncx ? 0 : I + 1;
-            const int cA = J * ncx + I, cB = J * ncx + I1, cC = cA + ncx, cD = cB + ncx;
-            double sA = 0, sB = 0, sC = 0, sD = 0;
-            for (k = 0; k < 4; ++k) {
-                const int di = k & 1, dj = k >> 1;
-                const int fi = 2 * I + di, fj = 2 * J + dj;
-                const int fi1 = fi + 1 == nx ? 0 : fi + 1;
-                const int a = fj * nx + fi, b = fj * nx + fi1, c = a + nx, dd = b + nx;
-                const double divL = half_h * ((u[b] - u[a]) + (v[dd] - v[b]));
-                const double divU = half_h * ((u[dd] - u[c]) + (v[c] - v[a]));
-                const double *wL = f->tri_w[2 * k], *wU = f->tri_w[2 * k + 1];
-                sA += wL[0] * divL + wU[0] * divU;
-                sB += wL[1] * divL + wU[1] * divU;
-                sC += wL[2] * divL + wU[2] * divU;
-                sD += wL[3] * divL + wU[3] * divU;
-            }
-            d[cA] += sA;
-            d[cB] += sB;
-            d[cC] += sC;
-            d[cD] += sD;
+    const int ncx = f->ncx, ncy = f->ncy;
+    const size_t ncs = (size_t)ncx * (ncy - 1); /* coarse squares */
+    double *RBC__RESTRICT cs = f->proj_cs;
+    int I, J;
+    for (J = 0; J < ncy - 1; ++J) {
+        RBC__IVDEP
+        for (I = 0; I < ncx - 1; ++I) rbc__div_square(f, u, v, cs, ncs, (size_t)J * ncx + I, I, J, 0);
+        rbc__div_square(f, u, v, cs, ncs, (size_t)J * ncx + ncx - 1, ncx - 1, J, 1);
+    }
+    for (J = 0; J < ncy; ++J) {
+        /* squares (I, J) [corner A], (I-1, J) [B], (I, J-1) [C], (I-1, J-1) [D] */
+        const double *A = cs + (size_t)J * ncx, *B = cs + ncs + (size_t)J * ncx;
+        const double *C = cs + 2 * ncs + (size_t)(J - 1) * ncx, *D = cs + 3 * ncs + (size_t)(J - 1) * ncx;
+        const int top = J < ncy - 1, bot = J > 0;
+        double *dr = d + (size_t)J * ncx;
+        if (top && bot) {
+            dr[0] = A[0] + B[ncx - 1] + C[0] + D[ncx - 1];
+            RBC__IVDEP
+            for (I = 1; I < ncx; ++I) dr[I] = A[I] + B[I - 1] + C[I] + D[I - 1];
+        } else if (top) {
+            dr[0] = A[0] + B[ncx - 1];
+            for (I = 1; I < ncx; ++I) dr[I] = A[I] + B[I - 1];
+        } else {
+            dr[0] = C[0] + D[ncx - 1];
+            for (I = 1; I < ncx; ++I) dr[I] = C[I] + D[I - 1];
         }
+    }
 }
 
 /* (gx, gy) = B^T p at the interior fine nodes (wall rows set to 0): the exact
-   transpose of rbc__apply_div, term by term. grad(lambda) on L: a (-1,0),
-   b (1,-1), d (0,1); on U: a (0,-1), d (1,0), c (-1,1), all over h. */
+   transpose of rbc__apply_div. (1) q_T = |T| p(centroid_T) / h on every fine
+   triangle (qL, qU arrays); (2) each node gathers its six triangles with
+   h grad(lambda): L: a (-1,0), b (1,-1), d (0,1); U: a (0,-1), d (1,0), c (-1,1):
+       gx(i,j) = -qL(i,j) + qL(i-1,j) + qU(i-1,j-1) - qU(i,j-1)
+       gy(i,j) = -qU(i,j) - qL(i-1,j) + qL(i-1,j-1) + qU(i,j-1). */
+RBC__INLINE void rbc__grad_square(double *RBC__RESTRICT qL, double *RBC__RESTRICT qU, int nx, int J, int I,
+                                  double half_h, double pA, double pB, double pC, double pD)
+{
+    int k;
+    for (k = 0; k < 4; ++k) {
+        const size_t c = (size_t)(2 * J + (k >> 1)) * nx + 2 * I + (k & 1);
+        const double *wL = rbc__tri_w[2 * k], *wU = rbc__tri_w[2 * k + 1];
+        qL[c] = half_h * (wL[0] * pA + wL[1] * pB + wL[2] * pC + wL[3] * pD);
+        qU[c] = half_h * (wU[0] * pA + wU[1] * pB + wU[2] * pC + wU[3] * pD);
+    }
+}
+
 static void rbc__apply_grad(const rbc_fluid *f, const double *p, double *gx, double *gy)
 {
     const int nx = f->nx, ny = f->ny, ncx = f->ncx, ncj = f->ncy - 1;
-    const double half_h = 0.5 * f->h; /* |T| / h */
-    int I, J, k;
-    memset(gx, 0, (size_t)f->nnode * sizeof(double));
-    memset(gy, 0, (size_t)f->nnode * sizeof(double));
-    for (J = 0; J < ncj; ++J)
+    const double half_h = 0.5 * f->h;
+    double *RBC__RESTRICT qL = f->w[6], *RBC__RESTRICT qU = f->w[7];
+    int I, J, i, j;
+    for (J = 0; J < ncj; ++J) {
+        const double *RBC__RESTRICT p0 = p + (size_t)J * ncx, *RBC__RESTRICT p1 = p0 + ncx;
+        RBC__IVDEP
         for (I = 0; I < ncx; ++I) {
             const int I1 = I + 1 == ncx ? 0 : I + 1;
-            const int cA = J * ncx + I, cB = J * ncx + I1, cC = cA + ncx, cD = cB + ncx;
-            const double pA = p[cA], pB = p[cB], pC = p[cC], pD = p[cD];
-            for (k = 0; k < 4; ++k) {
-                const int di = k & 1, dj = k >> 1;
-                const int fi = 2 * I + di, fj = 2 * J + dj;
-                const int fi1 = fi + 1 == nx ? 0 : fi + 1;
-                const int a = fj * nx + fi, b = fj * nx + fi1, c = a + nx, dd = b + nx;
-                const double *wL = f->tri_w[2 * k], *wU = f->tri_w[2 * k + 1];
-                /* |T| p(centroid) / h */
-                const double qL = half_h * (wL[0] * pA + wL[1] * pB + wL[2] * pC + wL[3] * pD);
-                const double qU = half_h * (wU[0] * pA + wU[1] * pB + wU[2] * pC + wU[3] * pD);
-                gx[a] -= qL;
-                gx[b] += qL;
-                gy[b] -= qL;
-                gy[dd] += qL;
-                gy[a] -= qU;
-                gx[dd] += qU;
-                gx[c] -= qU;
-                gy[c] += qU;
-            }
+            rbc__grad_square(qL, qU, nx, J, I, half_h, p0[I], p0[I1], p1[I], p1[I1]);
         }
+    }
+    for (j = 1; j < ny; ++j) {
+        const double *L0 = qL + (size_t)j * nx, *U0 = qU + (size_t)j * nx;
+        const double *L1 = L0 - nx, *U1 = U0 - nx; /* cell row j-1 */
+        double *RBC__RESTRICT ox = gx + (size_t)j * nx, *RBC__RESTRICT oy = gy + (size_t)j * nx;
+        ox[0] = -L0[0] + L0[nx - 1] + U1[nx - 1] - U1[0];
+        oy[0] = -U0[0] - L0[nx - 1] + L1[nx - 1] + U1[0];
+        RBC__IVDEP
+        for (i = 1; i < nx; ++i) {
+            ox[i] = -L0[i] + L0[i - 1] + U1[i - 1] - U1[i];
+            oy[i] = -U0[i] - L0[i - 1] + L1[i - 1] + U1[i];
+        }
+    }
     memset(gx, 0, (size_t)nx * sizeof(double));
     memset(gy, 0, (size_t)nx * sizeof(double));
     memset(gx + (size_t)ny * nx, 0, (size_t)nx * sizeof(double));
@@ -878,7 +1105,14 @@ static int rbc__proj_factor_fast(rbc_fluid *f)
             return rbc__fail(f, RBC_ERROR_LAPACK,
                              "zpbtrf failed (info = %d) for pressure mode k = %d of %d",
                              (int)info, k, ncx);
-        (void)ldab;
+        for (J = 0; J < ncy; ++J) { /* [J][k] copies for the all-modes sweep */
+            const size_t o = (size_t)J * nmode + k;
+            f->proj_invd[o] = 1.0 / ab[2 * (2 + 3 * J)];
+            f->proj_u[o] = ab[2 * (1 + 3 * J)];
+            f->proj_u[o + f->proj_ustride] = ab[2 * (1 + 3 * J) + 1];
+            f->proj_u[o + 2 * f->proj_ustride] = ab[2 * (3 * J)];
+            f->proj_u[o + 3 * f->proj_ustride] = ab[2 * (3 * J) + 1];
+        }
     }
     return RBC_SUCCESS;
 }
@@ -886,8 +1120,7 @@ static int rbc__proj_factor_fast(rbc_fluid *f)
 static int rbc__proj_solve_fast(rbc_fluid *f, double *rhs_psi)
 {
     const int ncx = f->ncx, ncy = f->ncy, nmode = ncx / 2 + 1;
-    const rbc__lint n = ncy, kd = 2, ldab = 3, nrhs = 1;
-    double *z = f->zbuf[0], *y = f->zbuf[1], *b = f->cwork + f->ncnode;
+    double *z = f->zbuf[0], *y = f->zbuf[1];
     int I, J, k;
     for (I = 0; I < ncx; ++I) {
         double *zr = z + (size_t)2 * ncy * I, *zi = zr + ncy;
@@ -896,25 +1129,21 @@ static int rbc__proj_solve_fast(rbc_fluid *f, double *rhs_psi)
             zi[J] = 0.0;
         }
     }
-    rbc__fft_run(&f->fft_coarse, z, y, ncy, 0);
-    for (k = 0; k < nmode; ++k) {
-        double *zr = z + (size_t)2 * ncy * k, *zi = zr + ncy;
-        const double *ab = f->proj_ab + (size_t)k * 2 * 3 * ncy;
-        rbc__lint info = 0;
-        for (J = 0; J < ncy; ++J) {
-            b[2 * J] = zr[J];
-            b[2 * J + 1] = zi[J];
+    rbc__fft_run(&f->fft_coarse, z, y, ncy, ncy, 0);
+    /* modes 0..ncx/2 into [J][re/im][k] (scratch y), swept together, back */
+    for (J = 0; J < ncy; ++J)
+        for (k = 0; k < nmode; ++k) {
+            y[(size_t)2 * nmode * J + k] = z[(size_t)2 * ncy * k + J];
+            y[(size_t)2 * nmode * J + nmode + k] = z[(size_t)2 * ncy * k + ncy + J];
         }
-        if (k == 0) b[0] = b[1] = 0.0;
-        zpbtrs_("U", &n, &kd, &nrhs, ab, &ldab, b, &n, &info, 1);
-        if (info != 0)
-            return rbc__fail(f, RBC_ERROR_LAPACK, "zpbtrs failed (info = %d) for pressure mode %d",
-                             (int)info, k);
+    y[0] = y[nmode] = 0.0; /* mode 0, the pinned node */
+    rbc__chol5_sweep_modes(ncy, nmode, y, f->proj_u, f->proj_u + f->proj_ustride, f->proj_u + 2 * f->proj_ustride,
+                           f->proj_u + 3 * f->proj_ustride, f->proj_invd);
+    for (k = 0; k < nmode; ++k)
         for (J = 0; J < ncy; ++J) {
-            zr[J] = b[2 * J];
-            zi[J] = b[2 * J + 1];
+            z[(size_t)2 * ncy * k + J] = y[(size_t)2 * nmode * J + k];
+            z[(size_t)2 * ncy * k + ncy + J] = y[(size_t)2 * nmode * J + nmode + k];
         }
-    }
     for (k = nmode; k < ncx; ++k) {
         double *zr = z + (size_t)2 * ncy * k, *zi = zr + ncy;
         const double *cr = z + (size_t)2 * ncy * (ncx - k), *ci = cr + ncy;
@@ -923,7 +1152,7 @@ static int rbc__proj_solve_fast(rbc_fluid *f, double *rhs_psi)
             zi[J] = -ci[J];
         }
     }
-    rbc__fft_run(&f->fft_coarse, z, y, ncy, 1);
+    rbc__fft_run(&f->fft_coarse, z, y, ncy, ncy, 1);
     for (I = 0; I < ncx; ++I) {
         const double *zr = z + (size_t)2 * ncy * I;
         for (J = 0; J < ncy; ++J) rhs_psi[J * ncx + I] = zr[J] / ncx;
@@ -1054,100 +1283,125 @@ RBC_IB_DEF int rbc_fluid_project(rbc_fluid *f)
    In the full Lie step the diffusion (18) removes far more (cell Reynolds
    number |u| h/nu ~ 1e-3 in the paper's flows); the energy test checks it. */
 
-typedef struct rbc__tri {
-    int k[3];
-    double gx[3], gy[3]; /* h * grad(lambda) */
-} rbc__tri;
+/* The operator is applied in gather form, one cell row at a time, so that
+   every loop runs over contiguous i without scatter conflicts. On triangle T
+   (vertex differences dphi, grad phi = dphi/h; M = sum_k V_k V_k^T + V_s V_s^T,
+   so int_T V V^T = h^2/24 M):
+       (A_V phi)_k          += 1/24 G_k^T M dphi
+       (int V.grad phi l_k) += h/24 (V_s + V_k) . dphi
+   with G_k = h grad(lambda_k): L (a,b,d) = (-1,0), (1,-1), (0,1);
+   U (a,d,c) = (0,-1), (1,0), (-1,1). Each cell computes the whole weighted
+   contribution r = ka A_V + kb b of its two triangles to each of its four
+   corners a, b, c, d; node (i,j) then gathers
+       r = r_a(i,j) + r_b(i-1,j) + r_d(i-1,j-1) + r_c(i,j-1),
+   and the update is fused in: phi_new = c0 phi + c1 phi_old - r. */
+enum { RBC__TB_FIELDS = 8 }; /* 4 corners x 2 components */
 
-/* a += A_V phi, and b += int (V.grad phi) l (if b != NULL), for two
-   components at once (they share V), on one triangle. */
-static void rbc__advect_tri(const rbc__tri *T, double c, double ih, const double *Vx,
-                            const double *Vy, const double *p0, const double *p1, double *a0,
-                            double *a1, double *b0, double *b1)
+/* one cell (a, b, c, d) = (i,j), (i+1,j), (i,j+1), (i+1,j+1) into column i of tb */
+RBC__INLINE void rbc__advect_cell(const double *RBC__RESTRICT Vx, const double *RBC__RESTRICT Vy,
+                                  const double *RBC__RESTRICT p0, const double *RBC__RESTRICT p1,
+                                  double *RBC__RESTRICT tb, size_t nx, size_t i, size_t ka, size_t kb,
+                                  size_t kc, size_t kd, double kA, double kB)
 {
-    const int k0 = T->k[0], k1 = T->k[1], k2 = T->k[2];
-    const double vx0 = Vx[k0], vx1 = Vx[k1], vx2 = Vx[k2];
-    const double vy0 = Vy[k0], vy1 = Vy[k1], vy2 = Vy[k2];
-    const double sx = vx0 + vx1 + vx2, sy = vy0 + vy1 + vy2;
-    const double kxx = c * (vx0 * vx0 + vx1 * vx1 + vx2 * vx2 + sx * sx);
-    const double kxy = c * (vx0 * vy0 + vx1 * vy1 + vx2 * vy2 + sx * sy);
-    const double kyy = c * (vy0 * vy0 + vy1 * vy1 + vy2 * vy2 + sy * sy);
-    int comp, m;
+    const double xa = Vx[ka], xb = Vx[kb], xc = Vx[kc], xd = Vx[kd];
+    const double ya = Vy[ka], yb = Vy[kb], yc = Vy[kc], yd = Vy[kd];
+    /* L = (a, b, d) */
+    const double lsx = xa + xb + xd, lsy = ya + yb + yd;
+    const double lxx = xa * xa + xb * xb + xd * xd + lsx * lsx;
+    const double lxy = xa * ya + xb * yb + xd * yd + lsx * lsy;
+    const double lyy = ya * ya + yb * yb + yd * yd + lsy * lsy;
+    /* U = (a, d, c) */
+    const double usx = xa + xd + xc, usy = ya + yd + yc;
+    const double uxx = xa * xa + xd * xd + xc * xc + usx * usx;
+    const double uxy = xa * ya + xd * yd + xc * yc + usx * usy;
+    const double uyy = ya * ya + yd * yd + yc * yc + usy * usy;
+    int comp;
     for (comp = 0; comp < 2; ++comp) {
-        const double *ph = comp ? p1 : p0;
-        double *a = comp ? a1 : a0, *b = comp ? b1 : b0;
-        const double f0 = ph[k0], f1 = ph[k1], f2 = ph[k2];
-        const double gx = ih * (T->gx[0] * f0 + T->gx[1] * f1 + T->gx[2] * f2);
-        const double gy = ih * (T->gy[0] * f0 + T->gy[1] * f1 + T->gy[2] * f2);
-        const double wx = kxx * gx + kxy * gy, wy = kxy * gx + kyy * gy;
-        for (m = 0; m < 3; ++m) a[T->k[m]] += ih * (T->gx[m] * wx + T->gy[m] * wy);
-        if (b) {
-            const double vg = sx * gx + sy * gy;
-            b[k0] += c * (vg + vx0 * gx + vy0 * gy);
-            b[k1] += c * (vg + vx1 * gx + vy1 * gy);
-            b[k2] += c * (vg + vx2 * gx + vy2 * gy);
-        }
+        const double *RBC__RESTRICT p = comp ? p1 : p0;
+        double *RBC__RESTRICT t = tb + (size_t)comp * 4 * nx;
+        const double gxl = p[kb] - p[ka], gyl = p[kd] - p[kb];
+        const double gxu = p[kd] - p[kc], gyu = p[kc] - p[ka];
+        const double wxl = kA * (lxx * gxl + lxy * gyl), wyl = kA * (lxy * gxl + lyy * gyl);
+        const double wxu = kA * (uxx * gxu + uxy * gyu), wyu = kA * (uxy * gxu + uyy * gyu);
+        const double sl = lsx * gxl + lsy * gyl, su = usx * gxu + usy * gyu;
+        t[0 * nx + i] = -wxl - wyu + kB * (sl + su + xa * (gxl + gxu) + ya * (gyl + gyu)); /* a */
+        t[1 * nx + i] = wxl - wyl + kB * (sl + xb * gxl + yb * gyl);                      /* b */
+        t[2 * nx + i] = -wxu + wyu + kB * (su + xc * gxu + yc * gyu);                     /* c */
+        t[3 * nx + i] = wyl + wxu + kB * (sl + su + xd * (gxl + gxu) + yd * (gyl + gyu)); /* d */
     }
 }
 
-static void rbc__advect_operator(const rbc_fluid *f, const double *Vx, const double *Vy,
-                                 const double *p0, const double *p1, double *a0, double *a1,
-                                 double *b0, double *b1)
+/* One sub-step on both components: for every interior node
+       acc = c0 * cur + c1 * acc - (ka A_V cur + kb b(cur)),
+   (ka/24 and kb h/24 absorbed here). acc holds phi^{q-1} on entry and
+   phi^{q+1} on return, so no output aliases an input (with c1 = 0 it is
+   not read at all). V may alias cur: both are only read. */
+static void rbc__advect_substep(rbc_fluid *f, const double *RBC__RESTRICT Vx,
+                                const double *RBC__RESTRICT Vy, const double *RBC__RESTRICT cur0,
+                                const double *RBC__RESTRICT cur1, double *RBC__RESTRICT acc0,
+                                double *RBC__RESTRICT acc1, double c0, double c1, double ka, double kb)
 {
-    const int nx = f->nx, ny = f->ny;
-    const double h = f->h, c = h * h / 24.0, ih = 1.0 / h; /* |T|/12 = h^2/24 */
-    int i, j;
-    rbc__tri L, U;
-    L.gx[0] = -1; L.gx[1] = 1; L.gx[2] = 0;
-    L.gy[0] = 0;  L.gy[1] = -1; L.gy[2] = 1;
-    U.gx[0] = 0;  U.gx[1] = 1; U.gx[2] = -1;
-    U.gy[0] = -1; U.gy[1] = 0; U.gy[2] = 1;
-    memset(a0, 0, (size_t)f->nnode * sizeof(double));
-    memset(a1, 0, (size_t)f->nnode * sizeof(double));
-    if (b0) {
-        memset(b0, 0, (size_t)f->nnode * sizeof(double));
-        memset(b1, 0, (size_t)f->nnode * sizeof(double));
-    }
-    for (j = 0; j < ny; ++j)
-        for (i = 0; i < nx; ++i) {
-            const int ip = i + 1 == nx ? 0 : i + 1;
-            const int ka = j * nx + i, kb = j * nx + ip, kc = ka + nx, kd = kb + nx;
-            L.k[0] = ka; L.k[1] = kb; L.k[2] = kd;
-            U.k[0] = ka; U.k[1] = kd; U.k[2] = kc;
-            rbc__advect_tri(&L, c, ih, Vx, Vy, p0, p1, a0, a1, b0, b1);
-            rbc__advect_tri(&U, c, ih, Vx, Vy, p0, p1, a0, a1, b0, b1);
+    const size_t nx = (size_t)f->nx, ny = (size_t)f->ny;
+    const double kA = ka / 24.0, kB = kb * f->h / 24.0;
+    double *RBC__RESTRICT tbuf = f->advect_tb;
+    size_t i, j;
+    int comp;
+    for (j = 0; j < ny; ++j) {
+        double *RBC__RESTRICT row = tbuf + (j & 1) * RBC__TB_FIELDS * nx;
+        const size_t base = j * nx;
+        RBC__IVDEP
+        for (i = 0; i + 1 < nx; ++i)
+            rbc__advect_cell(Vx, Vy, cur0, cur1, row, nx, i, base + i, base + i + 1, base + nx + i,
+                             base + nx + i + 1, kA, kB);
+        rbc__advect_cell(Vx, Vy, cur0, cur1, row, nx, nx - 1, base + nx - 1, base, base + 2 * nx - 1,
+                         base + nx, kA, kB);
+        if (j == 0) continue;
+        for (comp = 0; comp < 2; ++comp) {
+            /* corners of this cell row (a, b) and of the row below (c, d) */
+            const double *RBC__RESTRICT ra = row + (size_t)comp * 4 * nx;
+            const double *RBC__RESTRICT rb = ra + nx;
+            const double *RBC__RESTRICT pc = tbuf + ((j - 1) & 1) * RBC__TB_FIELDS * nx + (size_t)comp * 4 * nx + 2 * nx;
+            const double *RBC__RESTRICT pd = pc + nx;
+            const double *RBC__RESTRICT cu = (comp ? cur1 : cur0) + base;
+            double *RBC__RESTRICT ac = (comp ? acc1 : acc0) + base;
+            /* i = 0 wraps to i-1 = nx-1; c1 = 0: acc is output only (not read) */
+            if (c1 == 0.0) {
+                ac[0] = c0 * cu[0] - (ra[0] + rb[nx - 1] + pd[nx - 1] + pc[0]);
+                RBC__IVDEP
+                for (i = 1; i < nx; ++i) ac[i] = c0 * cu[i] - (ra[i] + rb[i - 1] + pd[i - 1] + pc[i]);
+            } else {
+                ac[0] = c0 * cu[0] + c1 * ac[0] - (ra[0] + rb[nx - 1] + pd[nx - 1] + pc[0]);
+                RBC__IVDEP
+                for (i = 1; i < nx; ++i) ac[i] = c0 * cu[i] + c1 * ac[i] - (ra[i] + rb[i - 1] + pd[i - 1] + pc[i]);
+            }
         }
+    }
 }
 
-/* Advect (phx, phy) in place by the frozen field V with Q sub-steps; wall
-   rows are left as they are (Dirichlet). V may alias phx/phy: it is read
-   until the last sub-step and the result is copied in at the end. */
 static void rbc__advect_by(rbc_fluid *f, const double *Vx, const double *Vy, double *phx,
                            double *phy, int Q)
 {
     const double h = f->h, tau = f->cfg.dt / Q;
     const double cb = tau / (h * h), ca = tau * tau / (h * h);
     double *px0 = f->w[0], *py0 = f->w[1], *px1 = f->w[2], *py1 = f->w[3];
-    double *ax = f->w[4], *ay = f->w[5], *bx = f->w[6], *by = f->w[7];
     const size_t lo = (size_t)f->nx, hi = (size_t)f->ny * f->nx; /* interior nodes */
-    size_t k;
     int q;
-    memcpy(px0, phx, (size_t)f->nnode * sizeof(double));
-    memcpy(py0, phy, (size_t)f->nnode * sizeof(double));
-    memcpy(px1, phx, (size_t)f->nnode * sizeof(double));
-    memcpy(py1, phy, (size_t)f->nnode * sizeof(double));
-    rbc__advect_operator(f, Vx, Vy, px0, py0, ax, ay, bx, by);
-    for (k = lo; k < hi; ++k) {
-        px1[k] = px0[k] - cb * bx[k] - 0.5 * ca * ax[k];
-        py1[k] = py0[k] - cb * by[k] - 0.5 * ca * ay[k];
+    /* phi^1 = phi^0 - tau M^-1 b - tau^2/2 M^-1 A_V phi^0, interior nodes only
+       (the walls keep their Dirichlet values in phx, phy) */
+    rbc__advect_substep(f, Vx, Vy, phx, phy, px1, py1, 1.0, 0.0, 0.5 * ca, cb);
+    if (Q > 1) {
+        memcpy(px0, phx, (size_t)f->nnode * sizeof(double));
+        memcpy(py0, phy, (size_t)f->nnode * sizeof(double));
+        /* the sub-steps read phi^q at the walls too */
+        memcpy(px1, phx, lo * sizeof(double));
+        memcpy(py1, phy, lo * sizeof(double));
+        memcpy(px1 + hi, phx + hi, lo * sizeof(double));
+        memcpy(py1 + hi, phy + hi, lo * sizeof(double));
     }
+    /* phi^{q+1} = 2 phi^q - phi^{q-1} - tau^2 M^-1 A_V phi^q, written over phi^{q-1} */
     for (q = 1; q < Q; ++q) {
         double *t;
-        rbc__advect_operator(f, Vx, Vy, px1, py1, ax, ay, NULL, NULL);
-        for (k = lo; k < hi; ++k) {
-            px0[k] = 2.0 * px1[k] - px0[k] - ca * ax[k];
-            py0[k] = 2.0 * py1[k] - py0[k] - ca * ay[k];
-        }
+        rbc__advect_substep(f, Vx, Vy, px1, py1, px0, py0, 2.0, -1.0, ca, 0.0);
         t = px0; px0 = px1; px1 = t;
         t = py0; py0 = py1; py1 = t;
     }
@@ -1220,6 +1474,16 @@ static int rbc__diff_factor_fast(rbc_fluid *f)
         if (info != 0)
             return rbc__fail(f, RBC_ERROR_LAPACK, "dpttrf failed (info = %d) for diffusion mode %d",
                              (int)info, k);
+        /* the sweep runs over all modes at once: factors laid out [j][k],
+           mode nx-k using the factor of mode k */
+        for (j = 0; j < m; ++j) {
+            f->diff_invd[(size_t)j * nx + k] = 1.0 / d[j];
+            f->diff_ek[(size_t)j * nx + k] = e[j];
+            if (k > 0 && k < nx - k) {
+                f->diff_invd[(size_t)j * nx + nx - k] = 1.0 / d[j];
+                f->diff_ek[(size_t)j * nx + nx - k] = e[j];
+            }
+        }
     }
     return RBC_SUCCESS;
 }
@@ -1228,47 +1492,169 @@ static int rbc__diff_factor_fast(rbc_fluid *f)
    addressed as ru[(j-1) + (size_t)i * stride]. */
 static void rbc__diff_rhs(const rbc_fluid *f, double *ru, double *rv, size_t istride, size_t jstride)
 {
-    const int nx = f->nx, ny = f->ny;
+    const int nx = f->nx, ny = f->ny, T = 16; /* tiles keep a strided transpose in L1 */
     const double alpha = f->cfg.density * f->h * f->h / f->cfg.dt, mu = f->cfg.viscosity;
     const double h2 = f->h * f->h;
     const double gxb = h2 * f->cfg.body_force_x, gyb = h2 * f->cfg.body_force_y;
-    int i, j;
-    for (j = 1; j < ny; ++j) {
-        const double wall = (j == 1 ? mu * f->cfg.wall_speed_bottom : 0.0) +
-                            (j == ny - 1 ? mu * f->cfg.wall_speed_top : 0.0);
-        for (i = 0; i < nx; ++i) {
-            const size_t k = (size_t)j * nx + i, o = (size_t)(j - 1) * jstride + (size_t)i * istride;
-            ru[o] = alpha * f->u[k] + h2 * f->fx[k] + gxb + wall;
-            rv[o] = alpha * f->v[k] + h2 * f->fy[k] + gyb;
+    int i, j, ib, jb;
+    for (jb = 1; jb < ny; jb += T)
+        for (ib = 0; ib < nx; ib += T)
+            for (i = ib; i < ib + T && i < nx; ++i)
+                for (j = jb; j < jb + T && j < ny; ++j) {
+                    const double wall = (j == 1 ? mu * f->cfg.wall_speed_bottom : 0.0) +
+                                        (j == ny - 1 ? mu * f->cfg.wall_speed_top : 0.0);
+                    const size_t k = (size_t)j * nx + i, o = (size_t)(j - 1) * jstride + (size_t)i * istride;
+                    ru[o] = alpha * f->u[k] + h2 * f->fx[k] + gxb + wall;
+                    rv[o] = alpha * f->v[k] + h2 * f->fy[k] + gyb;
+                }
+}
+
+/* The FFT runs on blocks of RBC__DIFF_BLOCK rows at a time, small enough to
+   stay in cache through all radix passes; assembling the right-hand side and
+   the transposes are fused into the block copies. The spectrum is kept as
+   [j][re/im][k], so the forward and backward sweeps of the tridiagonal
+   solves run over every mode at once in one contiguous loop:
+       y_j = b_j - e_{j-1} y_{j-1},  x_j = y_j/d_j - e_j x_{j+1}  (per mode k). */
+#define RBC__DIFF_BLOCK 32
+static void rbc__ldl_sweep_modes(int m, int nk, double *RBC__RESTRICT z, const double *RBC__RESTRICT e,
+                                 const double *RBC__RESTRICT invd)
+{
+    const size_t row = (size_t)2 * nk; /* re and im of all modes */
+    int j, k;
+    for (j = 1; j < m; ++j) {
+        double *zj = z + row * j;
+        const double *zp = zj - row, *ej = e + (size_t)nk * (j - 1);
+        RBC__IVDEP
+        for (k = 0; k < nk; ++k) {
+            zj[k] -= ej[k] * zp[k];
+            zj[nk + k] -= ej[k] * zp[nk + k];
+        }
+    }
+    {
+        double *zj = z + row * (m - 1);
+        const double *dj = invd + (size_t)nk * (m - 1);
+        for (k = 0; k < nk; ++k) {
+            zj[k] *= dj[k];
+            zj[nk + k] *= dj[k];
+        }
+    }
+    for (j = m - 2; j >= 0; --j) {
+        double *zj = z + row * j;
+        const double *zn = zj + row, *ej = e + (size_t)nk * j, *dj = invd + (size_t)nk * j;
+        RBC__IVDEP
+        for (k = 0; k < nk; ++k) {
+            zj[k] = zj[k] * dj[k] - ej[k] * zn[k];
+            zj[nk + k] = zj[nk + k] * dj[k] - ej[k] * zn[nk + k];
         }
     }
 }
 
+/* block copies; JB rows (the full-block case has a constant trip count, so
+   the transposes compile to vector permutes) */
+RBC__INLINE void rbc__block_to_spec(const double *RBC__RESTRICT A, double *RBC__RESTRICT z, int nx, int jb)
+{
+    const int JB = RBC__DIFF_BLOCK;
+    int j, k;
+    if (jb == JB) {
+        for (j = 0; j < JB; ++j) {
+            double *RBC__RESTRICT zr = z + (size_t)2 * nx * j, *RBC__RESTRICT zi = zr + nx;
+            for (k = 0; k < nx; ++k) {
+                zr[k] = A[(size_t)2 * JB * k + j];
+                zi[k] = A[(size_t)2 * JB * k + JB + j];
+            }
+        }
+        return;
+    }
+    for (j = 0; j < jb; ++j) {
+        double *RBC__RESTRICT zr = z + (size_t)2 * nx * j, *RBC__RESTRICT zi = zr + nx;
+        for (k = 0; k < nx; ++k) {
+            zr[k] = A[(size_t)2 * JB * k + j];
+            zi[k] = A[(size_t)2 * JB * k + JB + j];
+        }
+    }
+}
+
+RBC__INLINE void rbc__spec_to_block(const double *RBC__RESTRICT z, double *RBC__RESTRICT A, int nx, int jb)
+{
+    const int JB = RBC__DIFF_BLOCK;
+    int j, k;
+    if (jb == JB) {
+        for (k = 0; k < nx; ++k)
+            for (j = 0; j < JB; ++j) {
+                A[(size_t)2 * JB * k + j] = z[(size_t)2 * nx * j + k];
+                A[(size_t)2 * JB * k + JB + j] = z[(size_t)2 * nx * j + nx + k];
+            }
+        return;
+    }
+    for (k = 0; k < nx; ++k)
+        for (j = 0; j < jb; ++j) {
+            A[(size_t)2 * JB * k + j] = z[(size_t)2 * nx * j + k];
+            A[(size_t)2 * JB * k + JB + j] = z[(size_t)2 * nx * j + nx + k];
+        }
+}
+
 static int rbc__diff_solve_fast(rbc_fluid *f)
 {
-    const int nx = f->nx, ny = f->ny, m = ny - 1;
-    const rbc__lint n = m, nrhs = 2, ldb = m;
-    double *z = f->zbuf[0], *y = f->zbuf[1];
-    const double inv = 1.0 / nx;
-    int i, j, k;
-    rbc__diff_rhs(f, z, z + m, (size_t)2 * m, 1);
-    rbc__fft_run(&f->fft_fine, z, y, m, 0);
-    for (k = 0; k < nx; ++k) {
-        const int kk = k <= nx / 2 ? k : nx - k;
-        rbc__lint info = 0;
-        dpttrs_(&n, &nrhs, f->diff_d + (size_t)kk * m, f->diff_e + (size_t)kk * m,
-                z + (size_t)2 * m * k, &ldb, &info);
-        if (info != 0)
-            return rbc__fail(f, RBC_ERROR_LAPACK, "dpttrs failed (info = %d) for diffusion mode %d",
-                             (int)info, k);
-    }
-    rbc__fft_run(&f->fft_fine, z, y, m, 1);
-    for (j = 1; j < ny; ++j)
-        for (i = 0; i < nx; ++i) {
-            const double *zr = z + (size_t)2 * m * i;
-            f->u[(size_t)j * nx + i] = zr[j - 1] * inv;
-            f->v[(size_t)j * nx + i] = zr[m + j - 1] * inv;
+    const int nx = f->nx, ny = f->ny, m = ny - 1, JB = RBC__DIFF_BLOCK;
+    const double alpha = f->cfg.density * f->h * f->h / f->cfg.dt, mu = f->cfg.viscosity;
+    const double h2 = f->h * f->h, inv = 1.0 / nx;
+    const double gxb = h2 * f->cfg.body_force_x, gyb = h2 * f->cfg.body_force_y;
+    double *z = f->zbuf[0];                               /* spectrum [j][re/im][k]  */
+    double *A = f->zbuf[1], *Bs = A + (size_t)2 * JB * nx; /* block and its scratch   */
+    int i, j, j0;
+    for (j0 = 0; j0 < m; j0 += JB) {
+        const int jb = m - j0 < JB ? m - j0 : JB;
+        double wall[RBC__DIFF_BLOCK];
+        const size_t r0 = (size_t)(j0 + 1) * nx; /* first grid row of the block */
+        for (j = 0; j < JB; ++j) {
+            const int jj = j0 + j + 1;
+            wall[j] = gxb + (jj == 1 ? mu * f->cfg.wall_speed_bottom : 0.0) +
+                      (jj == ny - 1 ? mu * f->cfg.wall_speed_top : 0.0);
         }
+        if (jb == JB) {
+            for (i = 0; i < nx; ++i) {
+                double *RBC__RESTRICT ar = A + (size_t)2 * JB * i, *RBC__RESTRICT ai = ar + JB;
+                const size_t c = r0 + i;
+                for (j = 0; j < JB; ++j) {
+                    ar[j] = alpha * f->u[c + (size_t)j * nx] + h2 * f->fx[c + (size_t)j * nx] + wall[j];
+                    ai[j] = alpha * f->v[c + (size_t)j * nx] + h2 * f->fy[c + (size_t)j * nx] + gyb;
+                }
+            }
+        } else {
+            for (i = 0; i < nx; ++i) {
+                double *RBC__RESTRICT ar = A + (size_t)2 * JB * i, *RBC__RESTRICT ai = ar + JB;
+                const size_t c = r0 + i;
+                for (j = 0; j < jb; ++j) {
+                    ar[j] = alpha * f->u[c + (size_t)j * nx] + h2 * f->fx[c + (size_t)j * nx] + wall[j];
+                    ai[j] = alpha * f->v[c + (size_t)j * nx] + h2 * f->fy[c + (size_t)j * nx] + gyb;
+                }
+            }
+        }
+        rbc__fft_run(&f->fft_fine, A, Bs, jb, JB, 0);
+        rbc__block_to_spec(A, z + (size_t)2 * nx * j0, nx, jb);
+    }
+    rbc__ldl_sweep_modes(m, nx, z, f->diff_ek, f->diff_invd);
+    for (j0 = 0; j0 < m; j0 += JB) {
+        const int jb = m - j0 < JB ? m - j0 : JB;
+        rbc__spec_to_block(z + (size_t)2 * nx * j0, A, nx, jb);
+        rbc__fft_run(&f->fft_fine, A, Bs, jb, JB, 1);
+        {
+            double *RBC__RESTRICT u = f->u + (size_t)(j0 + 1) * nx, *RBC__RESTRICT v = f->v + (size_t)(j0 + 1) * nx;
+            if (jb == JB) {
+                for (i = 0; i < nx; ++i)
+                    for (j = 0; j < JB; ++j) {
+                        u[(size_t)j * nx + i] = A[(size_t)2 * JB * i + j] * inv;
+                        v[(size_t)j * nx + i] = A[(size_t)2 * JB * i + JB + j] * inv;
+                    }
+            } else {
+                for (i = 0; i < nx; ++i)
+                    for (j = 0; j < jb; ++j) {
+                        u[(size_t)j * nx + i] = A[(size_t)2 * JB * i + j] * inv;
+                        v[(size_t)j * nx + i] = A[(size_t)2 * JB * i + JB + j] * inv;
+                    }
+            }
+        }
+    }
     return RBC_SUCCESS;
 }
 
@@ -1371,6 +1757,8 @@ RBC_IB_DEF void rbc_fluid_destroy(rbc_fluid *f)
     rbc__free(&mem, f->fy);
     for (i = 0; i < 8; ++i) rbc__free(&mem, f->w[i]);
     rbc__free(&mem, f->cwork);
+    rbc__free(&mem, f->advect_tb);
+    rbc__free(&mem, f->proj_cs);
     rbc__free(&mem, f->zbuf[0]);
     rbc__free(&mem, f->zbuf[1]);
     rbc__free(&mem, f->stencil);
@@ -1379,6 +1767,10 @@ RBC_IB_DEF void rbc_fluid_destroy(rbc_fluid *f)
     rbc__free(&mem, f->proj_ab);
     rbc__free(&mem, f->diff_d);
     rbc__free(&mem, f->diff_e);
+    rbc__free(&mem, f->diff_invd);
+    rbc__free(&mem, f->diff_ek);
+    rbc__free(&mem, f->proj_invd);
+    rbc__free(&mem, f->proj_u);
     rbc__free(&mem, f->ref_proj_ab);
     rbc__free(&mem, f->ref_diff_ab);
     rbc__free(&mem, f->ref_rhs);
@@ -1422,7 +1814,6 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
     f->nnode = (cfg->ny + 1) * cfg->nx;
     f->ncnode = f->ncy * f->ncx;
     f->h = cfg->length / cfg->nx;
-    rbc__mesh_weights(f->tri_w);
     rc = RBC_ERROR_OUT_OF_MEMORY;
 #define RBC__ALLOC(ptr, count)                                   \
     do {                                                        \
@@ -1436,11 +1827,14 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
     RBC__ALLOC(f->p, f->ncnode);
     for (i = 0; i < 8; ++i) RBC__ALLOC(f->w[i], f->nnode);
     RBC__ALLOC(f->cwork, 2 * (size_t)f->ncnode);
+    RBC__ALLOC(f->advect_tb, (size_t)2 * RBC__TB_FIELDS * f->nx);
+    RBC__ALLOC(f->proj_cs, (size_t)4 * f->ncx * (f->ncy - 1));
     RBC__ALLOC(f->stencil, (size_t)f->ncy * 25);
     rbc__probe_stencil(f);
     if (cfg->solver == RBC_SOLVER_FFT) {
         zsize = (size_t)2 * f->nx * (f->ny - 1);
         if ((size_t)2 * f->ncnode > zsize) zsize = (size_t)2 * f->ncnode;
+        if ((size_t)4 * RBC__DIFF_BLOCK * f->nx > zsize) zsize = (size_t)4 * RBC__DIFF_BLOCK * f->nx;
         RBC__ALLOC(f->zbuf[0], zsize);
         RBC__ALLOC(f->zbuf[1], zsize);
         if ((rc = rbc__fft_init(&f->fft_fine, f->nx, &mem)) != RBC_SUCCESS) goto fail;
@@ -1449,6 +1843,11 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
         RBC__ALLOC(f->proj_ab, (size_t)(f->ncx / 2 + 1) * 2 * 3 * f->ncy);
         RBC__ALLOC(f->diff_d, (size_t)(f->nx / 2 + 1) * (f->ny - 1));
         RBC__ALLOC(f->diff_e, (size_t)(f->nx / 2 + 1) * (f->ny - 1));
+        RBC__ALLOC(f->diff_invd, (size_t)f->nx * (f->ny - 1));
+        RBC__ALLOC(f->diff_ek, (size_t)f->nx * (f->ny - 1));
+        f->proj_ustride = (size_t)(f->ncx / 2 + 1) * f->ncy;
+        RBC__ALLOC(f->proj_invd, f->proj_ustride);
+        RBC__ALLOC(f->proj_u, 4 * f->proj_ustride);
         if ((rc = rbc__proj_factor_fast(f)) != RBC_SUCCESS) goto fail_msg;
         if ((rc = rbc__diff_factor_fast(f)) != RBC_SUCCESS) goto fail_msg;
     } else {

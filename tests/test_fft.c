@@ -22,7 +22,7 @@ static void test_fft_matches_dft(void)
         for (inv = 0; inv < 2; ++inv) {
             const double sg = inv ? 1.0 : -1.0;
             memcpy(x, x0, sizeof(double) * 2 * m * n);
-            rbc__fft_run(&f, x, y, m, inv);
+            rbc__fft_run(&f, x, y, m, m, inv);
             for (k = 0; k < n; ++k)
                 for (b = 0; b < m; ++b) {
                     /* direct sum in long double: the reference */
@@ -40,8 +40,8 @@ static void test_fft_matches_dft(void)
         }
         /* round trip: inverse(forward(x)) = n x */
         memcpy(x, x0, sizeof(double) * 2 * m * n);
-        rbc__fft_run(&f, x, y, m, 0);
-        rbc__fft_run(&f, x, y, m, 1);
+        rbc__fft_run(&f, x, y, m, m, 0);
+        rbc__fft_run(&f, x, y, m, m, 1);
         for (k = 0; k < 2 * m * n; ++k) rt = fmax(rt, fabs(x[k] / n - x0[k]));
         /* FFT error grows like eps log n; 1e-14 relative leaves a margin of ~10 */
         CHECK(err <= 1e-14 * (scale + 1.0), "n=%d: max error %.3g (scale %.3g)", n, err, scale);

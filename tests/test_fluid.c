@@ -67,6 +67,9 @@ static void test_mesh_weights(void)
         /* barycentric coordinates of a centroid in one coarse triangle */
         CHECK(fabs(s - 1) < 1e-15, "triangle %d: weights sum to %.17g", t, s);
         CHECK(zeros == 1, "triangle %d: %d zero weights (one corner is off its coarse triangle)", t, zeros);
+        for (c = 0; c < 4; ++c)
+            CHECK(fabs(w[t][c] - rbc__tri_w[t][c]) <= 2.3e-16, /* one ulp of 2/3 */ "constant table differs at %d,%d: %.17g vs %.17g", t, c,
+                  rbc__tri_w[t][c], w[t][c]);
     }
 }
 
