@@ -14,6 +14,8 @@ WARN    := -Wall -Wextra -pedantic
 LAPACK_LIBS ?= -llapack -lblas
 LIBS    := $(LAPACK_LIBS) -lm
 B       := build
+# the benchmark is built for this machine: vectorized for its CPU
+BENCH_CFLAGS ?= -O3 -march=native
 
 .PHONY: all test demo bench deps compile-check cc-lines clean
 
@@ -37,18 +39,18 @@ $(B)/fluid_channel: examples/fluid_channel.c rbc_ib.h | deps $(B)
 	$(CC) $(CFLAGS) $(WARN) -I. -o $@ $< $(LIBS)
 
 $(B)/rbc_bench: tools/rbc_bench.c rbc_ib.h | deps $(B)
-	$(CC) -std=c99 -O2 $(WARN) -o $@ $< $(LIBS)
+	$(CC) -std=c99 $(BENCH_CFLAGS) $(WARN) -o $@ $< $(LIBS)
 
 # The header as C99 and as C++ under gcc and clang, warnings are errors.
 COMPILERS_C   := $(shell command -v gcc 2>/dev/null) $(shell command -v clang 2>/dev/null)
 COMPILERS_CXX := $(shell command -v g++ 2>/dev/null) $(shell command -v clang++ 2>/dev/null)
 compile-check: | deps $(B)
 	@for c in $(COMPILERS_C); do \
-	  $$c -std=c99 $(WARN) -Werror -O1 -o $(B)/cc_c tests/compile_check.c $(LIBS) && ./$(B)/cc_c >/dev/null \
+	  $$c -std=c99 $(WARN) -Werror -O2 -o $(B)/cc_c tests/compile_check.c $(LIBS) && ./$(B)/cc_c >/dev/null \
 	    && echo "compile-check: ok   $$(basename $$c) -std=c99" || { echo "compile-check: FAIL $$c -std=c99"; exit 1; }; \
 	done
 	@for c in $(COMPILERS_CXX); do \
-	  $$c -x c++ $(WARN) -Werror -O1 -o $(B)/cc_cxx tests/compile_check.c $(LIBS) && ./$(B)/cc_cxx >/dev/null \
+	  $$c -x c++ $(WARN) -Werror -O2 -o $(B)/cc_cxx tests/compile_check.c $(LIBS) && ./$(B)/cc_cxx >/dev/null \
 	    && echo "compile-check: ok   $$(basename $$c) (C++)" || { echo "compile-check: FAIL $$c (C++)"; exit 1; }; \
 	done
 

@@ -221,6 +221,12 @@ RBC_IB_DEF const char *rbc_fluid_message(const rbc_fluid *fluid);
 #ifdef RBC_IB_IMPLEMENTATION
 #ifndef RBC_IB_IMPLEMENTATION_INCLUDED
 #define RBC_IB_IMPLEMENTATION_INCLUDED
+#if defined(__clang__)
+/* loops with a vectorization hint that an -O0/-O1 build does not vectorize
+   are not a defect; keep the user's -Werror builds clean */
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wpass-failed"
+#endif
 
 #include <math.h>
 #include <stdarg.h>
@@ -890,34 +896,11 @@ static int rbc__check_config(const rbc_fluid_config *c, char *msg, size_t n)
    centroid in its coarse triangle, weights to the coarse corners
    A = (I,J), B = (I+1,J), C = (I,J+1), D = (I+1,J+1). Index t = 2*(2 dj + di) + upper. */
 static const double rbc__tri_w[8][4] = {
-    /* t = 2*(2 dj + di) + upper; corners A, B, C, D (equal to rbc__mesh_weights,
-       tests/ check it; as constants the compiler folds the zero weights) */
+    /* t = 2*(2 dj + di) + upper; corners A, B, C, D. tests/ recompute them
+       from the centroids; as constants the compiler folds the zero weights. */
     {2.0 / 3, 1.0 / 6, 0, 1.0 / 6}, {2.0 / 3, 0, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 0, 1.0 / 6},
     {1.0 / 3, 1.0 / 3, 0, 1.0 / 3}, {1.0 / 3, 0, 1.0 / 3, 1.0 / 3}, {1.0 / 6, 0, 2.0 / 3, 1.0 / 6},
     {1.0 / 6, 1.0 / 6, 0, 2.0 / 3}, {1.0 / 6, 0, 1.0 / 6, 2.0 / 3}};
-
-static void rbc__mesh_weights(double w[8][4])
-{
-    int di, dj, up;
-    for (dj = 0; dj < 2; ++dj)
-        for (di = 0; di < 2; ++di)
-            for (up = 0; up < 2; ++up) {
-                int t = 2 * (2 * dj + di) + up;
-                /* centroid in fine-local coords: L (2/3, 1/3), U (1/3, 2/3) */
-                double xi = (di + (up ? 1.0 / 3.0 : 2.0 / 3.0)) / 2.0;
-                double eta = (dj + (up ? 2.0 / 3.0 : 1.0 / 3.0)) / 2.0;
-                w[t][0] = w[t][1] = w[t][2] = w[t][3] = 0.0;
-                if (xi >= eta) { /* coarse lower triangle A, B, D */
-                    w[t][0] = 1.0 - xi;
-                    w[t][1] = xi - eta;
-                    w[t][3] = eta;
-                } else { /* coarse upper triangle A, D, C */
-                    w[t][0] = 1.0 - eta;
-                    w[t][3] = xi;
-                    w[t][2] = eta - xi;
-                }
-            }
-}
 
 /* d = B(u, v): d_I = sum_T |T| div(u)_T q_I(centroid_T).
    On L (a,b,d): du/dx = (u_b - u_a)/h, dv/dy = (v_d - v_b)/h.
@@ -1941,6 +1924,9 @@ RBC_IB_DEF long rbc_fluid_steps(const rbc_fluid *f) { return f->nstep; }
 RBC_IB_DEF rbc_fluid_stats rbc_fluid_stats_get(const rbc_fluid *f) { return f->stats; }
 RBC_IB_DEF const char *rbc_fluid_message(const rbc_fluid *f) { return f ? f->msg : "fluid is NULL"; }
 
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 #endif /* RBC_IB_IMPLEMENTATION_INCLUDED */
 #endif /* RBC_IB_IMPLEMENTATION */
 
