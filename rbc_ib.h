@@ -802,7 +802,7 @@ struct rbc_fluid {
     double *proj_u;      /* U(J-1,J) re, im, U(J-2,J) re, im, each [J][k]          */
     size_t proj_ustride; /* ncy * (ncx/2 + 1)                                      */
     double *diff_d, *diff_e; /* dpttrf factors, modes 0..nx/2                       */
-    double *diff_ek, *diff_invd; /* e and 1/d laid out [j][k] for all nx modes     */
+    double *diff_invd;  /* 1/d laid out [j][k] for all nx modes (e_j = -mu/d_j)  */
     /* reference solver */
     double *ref_proj_ab, *ref_diff_ab, *ref_rhs;
     int ref_proj_kd, ref_diff_kd;
@@ -984,7 +984,9 @@ RBC__INLINE void rbc__grad_square(double *RBC__RESTRICT qL, double *RBC__RESTRIC
     }
 }
 
-static void rbc__apply_grad(const rbc_fluid *f, const double *p, double *gx, double *gy)
+/* subtract = 0: (gx, gy) = B0^T p; subtract = 1: (gx, gy) -= B0^T p at the
+   interior nodes (the projection's update, without a gradient array) */
+static void rbc__grad_op(const rbc_fluid *f, const double *p, double *gx, double *gy, int subtract)
 {
     const int nx = f->nx, ny = f->ny, ncx = f->ncx, ncj = f->ncy - 1;
     const double half_h = 0.5 * f->h;
@@ -1002,18 +1004,35 @@ static void rbc__apply_grad(const rbc_fluid *f, const double *p, double *gx, dou
         const double *L0 = qL + (size_t)j * nx, *U0 = qU + (size_t)j * nx;
         const double *L1 = L0 - nx, *U1 = U0 - nx; /* cell row j-1 */
         double *RBC__RESTRICT ox = gx + (size_t)j * nx, *RBC__RESTRICT oy = gy + (size_t)j * nx;
-        ox[0] = -L0[0] + L0[nx - 1] + U1[nx - 1] - U1[0];
-        oy[0] = -U0[0] - L0[nx - 1] + L1[nx - 1] + U1[0];
-        RBC__IVDEP
-        for (i = 1; i < nx; ++i) {
-            ox[i] = -L0[i] + L0[i - 1] + U1[i - 1] - U1[i];
-            oy[i] = -U0[i] - L0[i - 1] + L1[i - 1] + U1[i];
+        if (subtract) {
+            ox[0] -= -L0[0] + L0[nx - 1] + U1[nx - 1] - U1[0];
+            oy[0] -= -U0[0] - L0[nx - 1] + L1[nx - 1] + U1[0];
+            RBC__IVDEP
+            for (i = 1; i < nx; ++i) {
+                ox[i] -= -L0[i] + L0[i - 1] + U1[i - 1] - U1[i];
+                oy[i] -= -U0[i] - L0[i - 1] + L1[i - 1] + U1[i];
+            }
+        } else {
+            ox[0] = -L0[0] + L0[nx - 1] + U1[nx - 1] - U1[0];
+            oy[0] = -U0[0] - L0[nx - 1] + L1[nx - 1] + U1[0];
+            RBC__IVDEP
+            for (i = 1; i < nx; ++i) {
+                ox[i] = -L0[i] + L0[i - 1] + U1[i - 1] - U1[i];
+                oy[i] = -U0[i] - L0[i - 1] + L1[i - 1] + U1[i];
+            }
         }
     }
-    memset(gx, 0, (size_t)nx * sizeof(double));
-    memset(gy, 0, (size_t)nx * sizeof(double));
-    memset(gx + (size_t)ny * nx, 0, (size_t)nx * sizeof(double));
-    memset(gy + (size_t)ny * nx, 0, (size_t)nx * sizeof(double));
+    if (!subtract) {
+        memset(gx, 0, (size_t)nx * sizeof(double));
+        memset(gy, 0, (size_t)nx * sizeof(double));
+        memset(gx + (size_t)ny * nx, 0, (size_t)nx * sizeof(double));
+        memset(gy + (size_t)ny * nx, 0, (size_t)nx * sizeof(double));
+    }
+}
+
+static void rbc__apply_grad(const rbc_fluid *f, const double *p, double *gx, double *gy)
+{
+    rbc__grad_op(f, p, gx, gy, 0);
 }
 
 /* Probe S = B_0 B_0^T: S is invariant under a shift by one coarse cell in x
@@ -1217,7 +1236,7 @@ static void rbc__set_walls(rbc_fluid *f, double *u, double *v)
 
 RBC_IB_DEF int rbc_fluid_project(rbc_fluid *f)
 {
-    double *psi = f->cwork, *gx = f->w[0], *gy = f->w[1];
+    double *psi = f->cwork;
     const double scale = -f->cfg.density * f->h * f->h / f->cfg.dt;
     double wsum = 0, mean = 0;
     int k, J, I, rc;
@@ -1225,11 +1244,7 @@ RBC_IB_DEF int rbc_fluid_project(rbc_fluid *f)
     rbc__apply_div(f, f->u, f->v, psi);
     rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__proj_solve_fast(f, psi) : rbc__proj_solve_ref(f, psi);
     if (rc != RBC_SUCCESS) return rc;
-    rbc__apply_grad(f, psi, gx, gy);
-    for (k = 0; k < f->nnode; ++k) {
-        f->u[k] -= gx[k];
-        f->v[k] -= gy[k];
-    }
+    rbc__grad_op(f, psi, f->u, f->v, 1); /* u' = u~ - B0^T psi */
     /* pressure, zero mean in the trapezoidal rule of T_2h */
     for (J = 0; J < f->ncy; ++J) {
         const double wJ = (J == 0 || J == f->ncy - 1) ? 0.5 : 1.0;
@@ -1361,8 +1376,11 @@ static void rbc__advect_substep(rbc_fluid *f, const double *RBC__RESTRICT Vx,
     }
 }
 
-static void rbc__advect_by(rbc_fluid *f, const double *Vx, const double *Vy, double *phx,
-                           double *phy, int Q)
+/* Advect (phx, phy) by the frozen field V with Q sub-steps into work arrays
+   (*rx, *ry: interior rows; the walls keep their Dirichlet values g, in phx).
+   rbc__advect_by copies the result back in place. V may alias phx/phy. */
+static void rbc__advect_to(rbc_fluid *f, const double *Vx, const double *Vy, const double *phx,
+                           const double *phy, int Q, double **rx, double **ry)
 {
     const double h = f->h, tau = f->cfg.dt / Q;
     const double cb = tau / (h * h), ca = tau * tau / (h * h);
@@ -1388,8 +1406,18 @@ static void rbc__advect_by(rbc_fluid *f, const double *Vx, const double *Vy, dou
         t = px0; px0 = px1; px1 = t;
         t = py0; py0 = py1; py1 = t;
     }
-    memcpy(phx + lo, px1 + lo, (hi - lo) * sizeof(double));
-    memcpy(phy + lo, py1 + lo, (hi - lo) * sizeof(double));
+    *rx = px1; /* interior rows valid */
+    *ry = py1;
+}
+
+static void rbc__advect_by(rbc_fluid *f, const double *Vx, const double *Vy, double *phx,
+                           double *phy, int Q)
+{
+    const size_t lo = (size_t)f->nx, hi = (size_t)f->ny * f->nx;
+    double *rx, *ry;
+    rbc__advect_to(f, Vx, Vy, phx, phy, Q, &rx, &ry);
+    memcpy(phx + lo, rx + lo, (hi - lo) * sizeof(double));
+    memcpy(phy + lo, ry + lo, (hi - lo) * sizeof(double));
 }
 
 /* Sub-step count for the field V: Q = ceil(|V|max dt / (cfl_max h)). */
@@ -1461,11 +1489,7 @@ static int rbc__diff_factor_fast(rbc_fluid *f)
            mode nx-k using the factor of mode k */
         for (j = 0; j < m; ++j) {
             f->diff_invd[(size_t)j * nx + k] = 1.0 / d[j];
-            f->diff_ek[(size_t)j * nx + k] = e[j];
-            if (k > 0 && k < nx - k) {
-                f->diff_invd[(size_t)j * nx + nx - k] = 1.0 / d[j];
-                f->diff_ek[(size_t)j * nx + nx - k] = e[j];
-            }
+            if (k > 0 && k < nx - k) f->diff_invd[(size_t)j * nx + nx - k] = 1.0 / d[j];
         }
     }
     return RBC_SUCCESS;
@@ -1473,7 +1497,8 @@ static int rbc__diff_factor_fast(rbc_fluid *f)
 
 /* Fill rhs (interior rows j = 1..ny-1) of both components into (ru, rv),
    addressed as ru[(j-1) + (size_t)i * stride]. */
-static void rbc__diff_rhs(const rbc_fluid *f, double *ru, double *rv, size_t istride, size_t jstride)
+static void rbc__diff_rhs(const rbc_fluid *f, const double *su, const double *sv, double *ru, double *rv,
+                          size_t istride, size_t jstride)
 {
     const int nx = f->nx, ny = f->ny, T = 16; /* tiles keep a strided transpose in L1 */
     const double alpha = f->cfg.density * f->h * f->h / f->cfg.dt, mu = f->cfg.viscosity;
@@ -1487,47 +1512,61 @@ static void rbc__diff_rhs(const rbc_fluid *f, double *ru, double *rv, size_t ist
                     const double wall = (j == 1 ? mu * f->cfg.wall_speed_bottom : 0.0) +
                                         (j == ny - 1 ? mu * f->cfg.wall_speed_top : 0.0);
                     const size_t k = (size_t)j * nx + i, o = (size_t)(j - 1) * jstride + (size_t)i * istride;
-                    ru[o] = alpha * f->u[k] + h2 * f->fx[k] + gxb + wall;
-                    rv[o] = alpha * f->v[k] + h2 * f->fy[k] + gyb;
+                    ru[o] = alpha * su[k] + h2 * f->fx[k] + gxb + wall;
+                    rv[o] = alpha * sv[k] + h2 * f->fy[k] + gyb;
                 }
 }
 
 /* The FFT runs on blocks of RBC__DIFF_BLOCK rows at a time, small enough to
    stay in cache through all radix passes; assembling the right-hand side and
    the transposes are fused into the block copies. The spectrum is kept as
-   [j][re/im][k], so the forward and backward sweeps of the tridiagonal
-   solves run over every mode at once in one contiguous loop:
-       y_j = b_j - e_{j-1} y_{j-1},  x_j = y_j/d_j - e_j x_{j+1}  (per mode k). */
-#define RBC__DIFF_BLOCK 32
-static void rbc__ldl_sweep_modes(int m, int nk, double *RBC__RESTRICT z, const double *RBC__RESTRICT e,
-                                 const double *RBC__RESTRICT invd)
+   [j][re/im][k], so each step of the tridiagonal sweeps runs over every mode
+   at once in one contiguous loop, and the sweeps are fused into the block
+   loops: forward elimination as the blocks come out of the forward FFT
+   (rows in increasing j), back substitution block by block in decreasing j
+   just before each block's inverse FFT. With L D L^T from dpttrf
+   (e_j = -mu/d_j) only 1/d_j is needed:
+       y_j = b_j + mu (1/d_{j-1}) y_{j-1},   x_j = (1/d_j) (y_j + mu x_{j+1}). */
+#define RBC__DIFF_BLOCK 16
+static void rbc__ldl_forward(int j_begin, int j_end, int nk, double mu, double *RBC__RESTRICT z,
+                             const double *RBC__RESTRICT invd)
 {
     const size_t row = (size_t)2 * nk; /* re and im of all modes */
     int j, k;
-    for (j = 1; j < m; ++j) {
+    for (j = j_begin > 0 ? j_begin : 1; j < j_end; ++j) {
         double *zj = z + row * j;
-        const double *zp = zj - row, *ej = e + (size_t)nk * (j - 1);
+        const double *zp = zj - row, *dp = invd + (size_t)nk * (j - 1);
         RBC__IVDEP
         for (k = 0; k < nk; ++k) {
-            zj[k] -= ej[k] * zp[k];
-            zj[nk + k] -= ej[k] * zp[nk + k];
+            const double c = mu * dp[k];
+            zj[k] += c * zp[k];
+            zj[nk + k] += c * zp[nk + k];
         }
     }
-    {
-        double *zj = z + row * (m - 1);
-        const double *dj = invd + (size_t)nk * (m - 1);
-        for (k = 0; k < nk; ++k) {
-            zj[k] *= dj[k];
-            zj[nk + k] *= dj[k];
-        }
-    }
-    for (j = m - 2; j >= 0; --j) {
+}
+
+static void rbc__ldl_backward(int j_begin, int j_end, int m, int nk, double mu, double *RBC__RESTRICT z,
+                              const double *RBC__RESTRICT invd)
+{
+    const size_t row = (size_t)2 * nk;
+    int j, k;
+    for (j = j_end - 1; j >= j_begin; --j) {
         double *zj = z + row * j;
-        const double *zn = zj + row, *ej = e + (size_t)nk * j, *dj = invd + (size_t)nk * j;
-        RBC__IVDEP
-        for (k = 0; k < nk; ++k) {
-            zj[k] = zj[k] * dj[k] - ej[k] * zn[k];
-            zj[nk + k] = zj[nk + k] * dj[k] - ej[k] * zn[nk + k];
+        const double *dj = invd + (size_t)nk * j;
+        if (j == m - 1) {
+            for (k = 0; k < nk; ++k) {
+                zj[k] *= dj[k];
+                zj[nk + k] *= dj[k];
+            }
+            continue;
+        }
+        {
+            const double *zn = zj + row;
+            RBC__IVDEP
+            for (k = 0; k < nk; ++k) {
+                zj[k] = dj[k] * (zj[k] + mu * zn[k]);
+                zj[nk + k] = dj[k] * (zj[nk + k] + mu * zn[nk + k]);
+            }
         }
     }
 }
@@ -1576,7 +1615,7 @@ RBC__INLINE void rbc__spec_to_block(const double *RBC__RESTRICT z, double *RBC__
         }
 }
 
-static int rbc__diff_solve_fast(rbc_fluid *f)
+static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv)
 {
     const int nx = f->nx, ny = f->ny, m = ny - 1, JB = RBC__DIFF_BLOCK;
     const double alpha = f->cfg.density * f->h * f->h / f->cfg.dt, mu = f->cfg.viscosity;
@@ -1599,8 +1638,8 @@ static int rbc__diff_solve_fast(rbc_fluid *f)
                 double *RBC__RESTRICT ar = A + (size_t)2 * JB * i, *RBC__RESTRICT ai = ar + JB;
                 const size_t c = r0 + i;
                 for (j = 0; j < JB; ++j) {
-                    ar[j] = alpha * f->u[c + (size_t)j * nx] + h2 * f->fx[c + (size_t)j * nx] + wall[j];
-                    ai[j] = alpha * f->v[c + (size_t)j * nx] + h2 * f->fy[c + (size_t)j * nx] + gyb;
+                    ar[j] = alpha * su[c + (size_t)j * nx] + h2 * f->fx[c + (size_t)j * nx] + wall[j];
+                    ai[j] = alpha * sv[c + (size_t)j * nx] + h2 * f->fy[c + (size_t)j * nx] + gyb;
                 }
             }
         } else {
@@ -1608,17 +1647,18 @@ static int rbc__diff_solve_fast(rbc_fluid *f)
                 double *RBC__RESTRICT ar = A + (size_t)2 * JB * i, *RBC__RESTRICT ai = ar + JB;
                 const size_t c = r0 + i;
                 for (j = 0; j < jb; ++j) {
-                    ar[j] = alpha * f->u[c + (size_t)j * nx] + h2 * f->fx[c + (size_t)j * nx] + wall[j];
-                    ai[j] = alpha * f->v[c + (size_t)j * nx] + h2 * f->fy[c + (size_t)j * nx] + gyb;
+                    ar[j] = alpha * su[c + (size_t)j * nx] + h2 * f->fx[c + (size_t)j * nx] + wall[j];
+                    ai[j] = alpha * sv[c + (size_t)j * nx] + h2 * f->fy[c + (size_t)j * nx] + gyb;
                 }
             }
         }
         rbc__fft_run(&f->fft_fine, A, Bs, jb, JB, 0);
         rbc__block_to_spec(A, z + (size_t)2 * nx * j0, nx, jb);
+        rbc__ldl_forward(j0, j0 + jb, nx, mu, z, f->diff_invd);
     }
-    rbc__ldl_sweep_modes(m, nx, z, f->diff_ek, f->diff_invd);
-    for (j0 = 0; j0 < m; j0 += JB) {
+    for (j0 = ((m - 1) / JB) * JB; j0 >= 0; j0 -= JB) {
         const int jb = m - j0 < JB ? m - j0 : JB;
+        rbc__ldl_backward(j0, j0 + jb, m, nx, mu, z, f->diff_invd);
         rbc__spec_to_block(z + (size_t)2 * nx * j0, A, nx, jb);
         rbc__fft_run(&f->fft_fine, A, Bs, jb, JB, 1);
         {
@@ -1689,13 +1729,13 @@ static int rbc__diff_factor_ref(rbc_fluid *f)
     return RBC_SUCCESS;
 }
 
-static int rbc__diff_solve_ref(rbc_fluid *f)
+static int rbc__diff_solve_ref(rbc_fluid *f, const double *su, const double *sv)
 {
     const int nx = f->nx, ny = f->ny;
     const rbc__lint n = (rbc__lint)nx * (ny - 1), kd = f->ref_diff_kd, ldab = kd + 1, nrhs = 2;
     double *b = f->ref_rhs;
     rbc__lint info = 0;
-    rbc__diff_rhs(f, b, b + n, 1, (size_t)nx);
+    rbc__diff_rhs(f, su, sv, b, b + n, 1, (size_t)nx);
     dpbtrs_("U", &n, &kd, &nrhs, f->ref_diff_ab, &ldab, b, &n, &info, 1);
     if (info != 0)
         return rbc__fail(f, RBC_ERROR_LAPACK, "dpbtrs failed (info = %d) for the reference diffusion", (int)info);
@@ -1704,22 +1744,37 @@ static int rbc__diff_solve_ref(rbc_fluid *f)
     return RBC_SUCCESS;
 }
 
-RBC_IB_DEF int rbc_fluid_diffuse(rbc_fluid *f)
+/* (18) with u'' read from (su, sv) (interior rows), the result into f->u, f->v */
+static int rbc__diffuse_from(rbc_fluid *f, const double *su, const double *sv)
 {
-    int rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f) : rbc__diff_solve_ref(f);
+    int rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f, su, sv) : rbc__diff_solve_ref(f, su, sv);
     if (rc != RBC_SUCCESS) return rc;
     rbc__set_walls(f, f->u, f->v);
     return RBC_SUCCESS;
 }
 
+RBC_IB_DEF int rbc_fluid_diffuse(rbc_fluid *f) { return rbc__diffuse_from(f, f->u, f->v); }
+
 RBC_IB_DEF int rbc_fluid_step(rbc_fluid *f)
 {
-    int rc;
+    const double *su, *sv;
+    double *rx, *ry;
+    int rc, Q = 1;
     if (!f) return RBC_ERROR_INVALID_ARGUMENT;
     f->msg[0] = 0;
     rc = rbc_fluid_project(f);
-    if (rc == RBC_SUCCESS) rc = rbc_fluid_advect(f);
-    if (rc == RBC_SUCCESS) rc = rbc_fluid_diffuse(f);
+    if (rc != RBC_SUCCESS) return rc;
+    /* (17), leaving u'' in work arrays that (18) reads directly */
+    rc = rbc__advect_substeps(f, f->u, f->v, &Q);
+    if (rc != RBC_SUCCESS) return rc;
+    su = f->u;
+    sv = f->v;
+    if (f->stats.max_speed > 0.0) {
+        rbc__advect_to(f, f->u, f->v, f->u, f->v, Q, &rx, &ry);
+        su = rx;
+        sv = ry;
+    }
+    rc = rbc__diffuse_from(f, su, sv);
     if (rc != RBC_SUCCESS) return rc;
     f->nstep += 1;
     f->t = f->nstep * f->cfg.dt;
@@ -1751,7 +1806,6 @@ RBC_IB_DEF void rbc_fluid_destroy(rbc_fluid *f)
     rbc__free(&mem, f->diff_d);
     rbc__free(&mem, f->diff_e);
     rbc__free(&mem, f->diff_invd);
-    rbc__free(&mem, f->diff_ek);
     rbc__free(&mem, f->proj_invd);
     rbc__free(&mem, f->proj_u);
     rbc__free(&mem, f->ref_proj_ab);
@@ -1827,7 +1881,6 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
         RBC__ALLOC(f->diff_d, (size_t)(f->nx / 2 + 1) * (f->ny - 1));
         RBC__ALLOC(f->diff_e, (size_t)(f->nx / 2 + 1) * (f->ny - 1));
         RBC__ALLOC(f->diff_invd, (size_t)f->nx * (f->ny - 1));
-        RBC__ALLOC(f->diff_ek, (size_t)f->nx * (f->ny - 1));
         f->proj_ustride = (size_t)(f->ncx / 2 + 1) * f->ncy;
         RBC__ALLOC(f->proj_invd, f->proj_ustride);
         RBC__ALLOC(f->proj_u, 4 * f->proj_ustride);
