@@ -17,7 +17,7 @@ B       := build
 # the benchmark is built for this machine: vectorized for its CPU
 BENCH_CFLAGS ?= -O3 -march=native
 
-.PHONY: all test demo bench deps compile-check cc-lines clean
+.PHONY: all test test-openblas demo bench deps compile-check cc-lines clean
 
 all: $(B)/run_tests $(B)/fluid_channel $(B)/rbc_bench
 
@@ -46,29 +46,41 @@ COMPILERS_C   := $(shell command -v gcc 2>/dev/null) $(shell command -v clang 2>
 COMPILERS_CXX := $(shell command -v g++ 2>/dev/null) $(shell command -v clang++ 2>/dev/null)
 compile-check: | deps $(B)
 	@for c in $(COMPILERS_C); do \
-	  $$c -std=c99 $(WARN) -Werror -O2 -o $(B)/cc_c tests/compile_check.c $(LIBS) && ./$(B)/cc_c >/dev/null \
+	  $$c -std=c99 $(WARN) -Werror -O2 -o $(B)/cc_c tests/compile_check.c $(LIBS) && $(B)/cc_c >/dev/null \
 	    && echo "compile-check: ok   $$(basename $$c) -std=c99" || { echo "compile-check: FAIL $$c -std=c99"; exit 1; }; \
 	done
 	@for c in $(COMPILERS_CXX); do \
-	  $$c -x c++ $(WARN) -Werror -O2 -o $(B)/cc_cxx tests/compile_check.c $(LIBS) && ./$(B)/cc_cxx >/dev/null \
+	  $$c -x c++ $(WARN) -Werror -O2 -o $(B)/cc_cxx tests/compile_check.c $(LIBS) && $(B)/cc_cxx >/dev/null \
 	    && echo "compile-check: ok   $$(basename $$c) (C++)" || { echo "compile-check: FAIL $$c (C++)"; exit 1; }; \
 	done
 
 cc-lines:
 	@bash tests/cc_lines.sh
 
-test: compile-check cc-lines $(B)/run_tests
-	@./$(B)/run_tests
+# The same tests linked against OpenBLAS from its own directory, when it is
+# installed (Debian libopenblas-dev), so both LAPACKs stay checked.
+OPENBLAS_DIR ?= $(firstword $(wildcard /usr/lib/x86_64-linux-gnu/openblas-pthread /usr/lib/aarch64-linux-gnu/openblas-pthread))
+test-openblas: | $(B)
+	@if [ -n "$(OPENBLAS_DIR)" ] && [ -e "$(OPENBLAS_DIR)/libopenblas.so" ]; then \
+	  $(CC) -std=c99 $(CFLAGS) $(WARN) -o $(B)/run_tests_openblas tests/run_tests.c \
+	    -L$(OPENBLAS_DIR) -Wl,-rpath,$(OPENBLAS_DIR) -lopenblas -lm && \
+	  $(B)/run_tests_openblas > $(B)/openblas.log 2>&1; rc=$$?; \
+	  echo "openblas: $$(tail -n 1 $(B)/openblas.log) (linked from $(OPENBLAS_DIR))"; \
+	  [ $$rc -eq 0 ] || { cat $(B)/openblas.log; exit 1; }; \
+	else echo "openblas: not installed, skipped (apt-get install libopenblas-dev)"; fi
+
+test: compile-check cc-lines test-openblas $(B)/run_tests
+	@$(B)/run_tests
 
 demo: $(B)/fluid_channel
-	./$(B)/fluid_channel
+	$(B)/fluid_channel
 
 BENCH_SIZES ?= 80 160 320 640
 bench: $(B)/rbc_bench
 	@for n in $(BENCH_SIZES); do \
-	  if [ $$n -ge 640 ]; then ./$(B)/rbc_bench fluid $$n 50 0; \
-	  elif [ $$n -ge 320 ]; then ./$(B)/rbc_bench fluid $$n 100 1; \
-	  else ./$(B)/rbc_bench fluid $$n 200 1; fi; \
+	  if [ $$n -ge 640 ]; then $(B)/rbc_bench fluid $$n 50 0; \
+	  elif [ $$n -ge 320 ]; then $(B)/rbc_bench fluid $$n 100 1; \
+	  else $(B)/rbc_bench fluid $$n 200 1; fi; \
 	done
 
 clean:

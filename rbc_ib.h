@@ -169,7 +169,7 @@ typedef struct rbc_fluid_config {
     double wall_speed_top;    /* x-velocity of the wall y = H, m/s  (0)   */
     double body_force_x;      /* uniform body force, N/m^3 (Poiseuille: -dp/dx) */
     double body_force_y;
-    rbc_solver solver;        /* RBC_SOLVER_FFT                            */
+    int solver;               /* an rbc_solver: RBC_SOLVER_FFT (default)    */
     double cfl_max;           /* advection sub-step CFL bound, (0, 0.7]  (0.5) */
     int max_substeps;         /* more than this is RBC_ERROR_CFL   (1000) */
 } rbc_fluid_config;
@@ -948,9 +948,10 @@ static void rbc__apply_div(const rbc_fluid *f, const double *u, const double *v,
     }
     for (J = 0; J < ncy; ++J) {
         /* squares (I, J) [corner A], (I-1, J) [B], (I, J-1) [C], (I-1, J-1) [D] */
-        const double *A = cs + (size_t)J * ncx, *B = cs + ncs + (size_t)J * ncx;
-        const double *C = cs + 2 * ncs + (size_t)(J - 1) * ncx, *D = cs + 3 * ncs + (size_t)(J - 1) * ncx;
         const int top = J < ncy - 1, bot = J > 0;
+        const size_t Jt = top ? (size_t)J : 0, Jb = bot ? (size_t)J - 1 : 0; /* rows that exist */
+        const double *A = cs + Jt * ncx, *B = cs + ncs + Jt * ncx;
+        const double *C = cs + 2 * ncs + Jb * ncx, *D = cs + 3 * ncs + Jb * ncx;
         double *dr = d + (size_t)J * ncx;
         if (top && bot) {
             dr[0] = A[0] + B[ncx - 1] + C[0] + D[ncx - 1];

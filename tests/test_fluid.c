@@ -596,7 +596,7 @@ static void test_config_validation(void)
     bad[n].field = "wall_speed_top", bad[n++].c.wall_speed_top = INFINITY;
     bad[n].field = "cfl_max", bad[n++].c.cfl_max = 0.8;
     bad[n].field = "max_substeps", bad[n++].c.max_substeps = 0;
-    bad[n].field = "solver", bad[n++].c.solver = (rbc_solver)7;
+    bad[n].field = "solver", bad[n++].c.solver = 7;
     bad[n].field = "body_force", bad[n++].c.body_force_x = NAN;
     for (i = 0; i < n; ++i) {
         int rc = rbc_fluid_create(&bad[i].c, NULL, &f, msg, sizeof msg);

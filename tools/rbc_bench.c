@@ -82,7 +82,7 @@ static rbc_fluid_config box(int n, rbc_solver solver)
     c.nx = c.ny = n;
     c.wall_speed_bottom = 5e-3;
     c.wall_speed_top = -5e-3;
-    c.solver = solver;
+    c.solver = (int)solver;
     return c;
 }
 
