@@ -575,6 +575,78 @@ static void test_fast_vs_reference(void)
     rbc_fluid_destroy(b);
 }
 
+
+/* Our all-modes substitutions on LAPACK's factors equal LAPACK's own solves
+   (dpttrs, zpbtrs) for random right-hand sides: same factorization, so the
+   difference is round-off of a well-conditioned solve (1e-12 relative). */
+static void test_band_solves_match_lapack(void)
+{
+    rbc_fluid_config c = small_config(20, 14, 1e-6);
+    rbc_fluid *f = make_fluid(&c);
+    unsigned long long seed = 41;
+    double e1 = 0, e2 = 0;
+    int k, j, J;
+    if (!f) return;
+    {
+        /* tridiagonal: all nx modes, re and im rows, layout [j][re/im][k] */
+        const int nx = f->nx, m = f->ny - 1;
+        const rbc__lint n = m, nrhs = 1;
+        double *z = (double *)malloc(sizeof(double) * 2 * nx * m), *b = (double *)malloc(sizeof(double) * m);
+        double *z0 = (double *)malloc(sizeof(double) * 2 * nx * m);
+        for (k = 0; k < 2 * nx * m; ++k) z0[k] = z[k] = test_rand(&seed);
+        rbc__ldl_forward(0, m, nx, c.viscosity, z, f->diff_invd);
+        rbc__ldl_backward(0, m, m, nx, c.viscosity, z, f->diff_invd);
+        for (k = 0; k < nx; ++k) {
+            const int kk = k <= nx / 2 ? k : nx - k;
+            int part;
+            for (part = 0; part < 2; ++part) {
+                rbc__lint info = 0;
+                double nb = 0;
+                for (j = 0; j < m; ++j) b[j] = z0[(size_t)2 * nx * j + part * nx + k];
+                dpttrs_(&n, &nrhs, f->diff_d + (size_t)kk * m, f->diff_e + (size_t)kk * m, b, &n, &info);
+                CHECK(info == 0, "dpttrs info %d", (int)info);
+                for (j = 0; j < m; ++j) nb = fmax(nb, fabs(b[j]));
+                for (j = 0; j < m; ++j) e1 = fmax(e1, fabs(b[j] - z[(size_t)2 * nx * j + part * nx + k]) / nb);
+            }
+        }
+        free(z);
+        free(z0);
+        free(b);
+    }
+    {
+        /* Hermitian pentadiagonal: modes 0..ncx/2, layout [J][re/im][k] */
+        const int nm = f->ncx / 2 + 1, n = f->ncy;
+        const rbc__lint ln = n, kd = 2, ldab = 3, nrhs = 1;
+        double *x = (double *)malloc(sizeof(double) * 2 * nm * n), *x0 = (double *)malloc(sizeof(double) * 2 * nm * n);
+        double *b = (double *)malloc(sizeof(double) * 2 * n);
+        for (k = 0; k < 2 * nm * n; ++k) x0[k] = x[k] = test_rand(&seed);
+        rbc__chol5_sweep_modes(n, nm, x, f->proj_u, f->proj_u + f->proj_ustride, f->proj_u + 2 * f->proj_ustride,
+                               f->proj_u + 3 * f->proj_ustride, f->proj_invd);
+        for (k = 0; k < nm; ++k) {
+            rbc__lint info = 0;
+            double nb = 0;
+            for (J = 0; J < n; ++J) {
+                b[2 * J] = x0[(size_t)2 * nm * J + k];
+                b[2 * J + 1] = x0[(size_t)2 * nm * J + nm + k];
+            }
+            zpbtrs_("U", &ln, &kd, &nrhs, f->proj_ab + (size_t)k * 2 * 3 * n, &ldab, b, &ln, &info, 1);
+            CHECK(info == 0, "zpbtrs info %d", (int)info);
+            for (J = 0; J < 2 * n; ++J) nb = fmax(nb, fabs(b[J]));
+            for (J = 0; J < n; ++J) {
+                e2 = fmax(e2, fabs(b[2 * J] - x[(size_t)2 * nm * J + k]) / nb);
+                e2 = fmax(e2, fabs(b[2 * J + 1] - x[(size_t)2 * nm * J + nm + k]) / nb);
+            }
+        }
+        free(x);
+        free(x0);
+        free(b);
+    }
+    NOTE("vs dpttrs: %.2e, vs zpbtrs: %.2e (max relative difference)", e1, e2);
+    CHECK(e1 <= 1e-12, "tridiagonal sweep differs from dpttrs by %.3g", e1);
+    CHECK(e2 <= 1e-12, "pentadiagonal sweep differs from zpbtrs by %.3g", e2);
+    rbc_fluid_destroy(f);
+}
+
 /* Every bad config field is refused with a message naming it. */
 static void test_config_validation(void)
 {
@@ -617,4 +689,5 @@ static void test_config_validation(void)
     {"flow: kinetic energy never increases", test_energy_decay},                     \
     {"flow: shift by one coarse cell shifts the result", test_shift_invariance},     \
     {"solver: FFT equals banded reference", test_fast_vs_reference},                \
+    {"solver: band sweeps equal dpttrs and zpbtrs", test_band_solves_match_lapack},  \
     {"config: bad fields are named", test_config_validation},
