@@ -101,6 +101,18 @@
      A_V <= |V|max^2 K and lambda_max(M^-1 K) <= 8/h^2 this holds for
      |V|max tau/h < 1/sqrt(2); cfl_max defaults to 0.5.
    * Pressure: zero mean in the coarse lumped (trapezoidal) quadrature.
+   * Solvers: every matrix is fixed for a run and factored once by LAPACK.
+     The operators commute with x-shifts (by h for (18), by 2h for (16)), so
+     a DFT in x splits each solve into one banded system per Fourier mode:
+     tridiagonal SPD for (18) (dpttrf), Hermitian pentadiagonal for the
+     pressure matrix S = B0 B0^T of (16) (zpbtrf). The substitutions run
+     over all modes at once (the same operations per mode as dpttrs/zpbtrs,
+     vectorized across modes). RBC_SOLVER_BANDED factors the 2-D systems
+     with one dpbtrf each, as the reference.
+   * Membrane moduli (for the membrane part): J/m, per unit depth. The
+     paper's "N m" are read in its CGS units, erg per cm of depth, i.e.
+     100 x the printed value in J/m (5e-13 "N m" = 5e-11 J/m); as J/m they
+     would be too soft for the paper's own conservation figures.
 */
 #ifndef RBC_IB_H
 #define RBC_IB_H
