@@ -390,7 +390,6 @@ static double *rbc__alloc_doubles(const rbc__mem *m, size_t n)
    own butterflies, the twiddles applied before the store; any other prime
    uses the direct O(p^2) one. */
 #define RBC__FFT_MAX_STAGES 40
-#define RBC__FFT_MAX_DIRECT 64 /* largest prime radix with pointer tables */
 
 typedef struct rbc__fft {
     int n, nstages;
@@ -474,16 +473,16 @@ static void rbc__cmul_rows(double *yr, double *yi, double c, double s, int m)
         (oi)[j] = tr_ * (w)[1] + ti_ * (w)[0];            \
     } while (0)
 
-/* One radix-p butterfly on m-vectors, the twiddles w_n^{pp t} applied before
-   the store. sg = -1 forward, +1 inverse. in[r], out[t] point at element
+/* One radix-p butterfly (p = 2, 3, 4, 5, 8) on m-vectors, the twiddles
+   w_n^{pp t} applied before the store. sg = -1 forward, +1 inverse. in[r], out[t] point at element
    rows (real row, imaginary row ld further). tw holds (cos, sin) of the
    p-1 twiddles; w[t] is (cos, sg sin). */
 static void rbc__bfly(int p, double *const *in, double *const *out, const double *tw, double sg,
                       int m, int ld)
 {
     double w[8][2];
-    int j, r, t;
-    for (t = 1; t < p && t < 8; ++t) {
+    int j, t;
+    for (t = 1; t < p; ++t) {
         w[t][0] = tw[2 * (t - 1)];
         w[t][1] = sg * tw[2 * (t - 1) + 1];
     }
@@ -621,24 +620,6 @@ static void rbc__bfly(int p, double *const *in, double *const *out, const double
             RBC__TWSTORE(o2r, o2i, j, b2r - d2i, b2i + d2r, w[2]);
             RBC__TWSTORE(o3r, o3i, j, b2r + d2i, b2i - d2r, w[3]);
         }
-    } else {
-        /* direct length-p DFT for a prime p > 5 */
-        for (t = 0; t < p; ++t) {
-            double *or_ = out[t], *oi = out[t] + ld;
-            memcpy(or_, in[0], (size_t)m * sizeof(double));
-            memcpy(oi, in[0] + ld, (size_t)m * sizeof(double));
-            for (r = 1; r < p; ++r) {
-                long e = ((long)r * t) % p;
-                double c = cos(2.0 * RBC__PI * (double)e / p), s = sg * sin(2.0 * RBC__PI * (double)e / p);
-                const double *ar = in[r], *ai = in[r] + ld;
-                RBC__IVDEP
-                for (j = 0; j < m; ++j) {
-                    or_[j] += ar[j] * c - ai[j] * s;
-                    oi[j] += ar[j] * s + ai[j] * c;
-                }
-            }
-            if (t > 0) rbc__cmul_rows(or_, oi, tw[2 * (t - 1)], sg * tw[2 * (t - 1) + 1], m);
-        }
     }
 }
 
@@ -648,7 +629,7 @@ static void rbc__bfly(int p, double *const *in, double *const *out, const double
 static void rbc__fft_run(const rbc__fft *f, double *x, double *y, int m, int ld, int inverse)
 {
     double *src = x, *dst = y, *tmp;
-    double *in[RBC__FFT_MAX_DIRECT], *out[RBC__FFT_MAX_DIRECT];
+    double *in[8], *out[8];
     int ns = f->n, s = 1, st, pp, q, r, t, j;
     const double sg = inverse ? 1.0 : -1.0;
     const size_t el = (size_t)2 * ld;
@@ -657,7 +638,7 @@ static void rbc__fft_run(const rbc__fft *f, double *x, double *y, int m, int ld,
         const double *tw = f->cs + f->off[st];
         for (pp = 0; pp < ms; ++pp)
             for (q = 0; q < s; ++q) {
-                if (p <= RBC__FFT_MAX_DIRECT) {
+                if (p <= 5 || p == 8) {
                     for (r = 0; r < p; ++r) {
                         in[r] = src + el * (size_t)(q + s * (pp + r * ms));
                         out[r] = dst + el * (size_t)(q + s * (p * pp + r));
@@ -665,8 +646,7 @@ static void rbc__fft_run(const rbc__fft *f, double *x, double *y, int m, int ld,
                     rbc__bfly(p, in, out, tw + 2 * pp * (p - 1), sg, m, ld);
                     continue;
                 }
-                /* a prime factor larger than the pointer tables: the same
-                   direct DFT, addressing the elements on the fly */
+                /* any other (prime) factor: the direct length-p DFT */
                 for (t = 0; t < p; ++t) {
                     double *o = dst + el * (size_t)(q + s * (p * pp + t));
                     memset(o, 0, el * sizeof(double));
