@@ -147,7 +147,11 @@
     X(RBC_ERROR_LAPACK, -3, "LAPACK factorization or solve failed")              \
     X(RBC_ERROR_NONFINITE, -4, "non-finite value (NaN or Inf) in the state")     \
     X(RBC_ERROR_CFL, -5, "advection needs more sub-steps than allowed")          \
-    X(RBC_ERROR_IO, -6, "file could not be written or read")
+    X(RBC_ERROR_IO, -6, "file could not be written or read")                    \
+    X(RBC_ERROR_NODE_AT_WALL, -7, "a membrane node reached or crossed a wall")   \
+    X(RBC_ERROR_MEMBRANE_FOLDED, -8, "a membrane folded on itself")              \
+    X(RBC_ERROR_MEMBRANE_SELF_INTERSECTING, -9, "a membrane intersects itself")  \
+    X(RBC_ERROR_NOT_CONVERGED, -10, "an iteration did not converge")
 
 typedef enum rbc_result {
 #define RBC__ENUM(name, value, text) name = value,
@@ -224,6 +228,104 @@ RBC_IB_DEF double rbc_fluid_time(const rbc_fluid *fluid);
 RBC_IB_DEF long rbc_fluid_steps(const rbc_fluid *fluid);
 RBC_IB_DEF rbc_fluid_stats rbc_fluid_stats_get(const rbc_fluid *fluid);
 RBC_IB_DEF const char *rbc_fluid_message(const rbc_fluid *fluid);
+
+/* ---- membrane (paper 2.1, 3.1) ------------------------------------------
+   A cell is a closed chain of N nodes, counter-clockwise. Energies per unit
+   depth (J/m), forces per unit depth (N/m). Moduli in J/m: the paper's
+   "N m" values times 100 (see the notes above). */
+typedef struct rbc_membrane {
+    int nodes;        /* N                                            (76)     */
+    double radius;    /* r0 of the initial circle, m                  (2.8e-6) */
+    double kl;        /* stretching modulus k_l, J/m                  (3e-10)  */
+    double kb;        /* bending modulus k_b, J/m                     (3e-10)  */
+    double ks;        /* area penalty k_s, J/m                        (1e4 kb) */
+    double l0;        /* spring rest length: the initial N-gon's side, m        */
+    double area_rest; /* s_e = s_star * area of the initial N-gon, m^2          */
+} rbc_membrane;
+
+/* N nodes on a circle of radius r0, k_l = k_b = k, k_s = 1e4 k, s_e = s_star s_0 */
+RBC_IB_DEF rbc_membrane rbc_membrane_init(int nodes, double radius, double k, double s_star);
+
+typedef struct rbc_energy {
+    double stretch, bend, area, total; /* E_l, E_b, Gamma_s and their sum, J/m */
+} rbc_energy;
+
+/* F_i = -d(E_l + E_b + Gamma_s)/dr_i at the nodes (x, y); fx, fy, e may be NULL.
+   RBC_ERROR_MEMBRANE_FOLDED for a turning angle near pi or a zero-length spring. */
+RBC_IB_DEF int rbc_membrane_forces(const rbc_membrane *m, const double *x, const double *y, double *fx,
+                                   double *fy, rbc_energy *e);
+
+typedef struct rbc_measures {
+    double area, perimeter, reduced_area; /* m^2, m, 4 pi s / P^2          */
+    double cx, cy;                        /* centroid of the polygon, m     */
+    double angle_deg;                     /* long axis vs x, (-90, 90]      */
+} rbc_measures;
+
+RBC_IB_DEF int rbc_polygon_measures(int n, const double *x, const double *y, rbc_measures *out);
+/* RBC_SUCCESS, or RBC_ERROR_MEMBRANE_SELF_INTERSECTING (two springs cross, or
+   the area is not positive) */
+RBC_IB_DEF int rbc_polygon_check(int n, const double *x, const double *y);
+
+/* ---- rest shapes by area reduction (paper 3.1, eq. 19-21) ----------------
+   m r'' + gamma r' = F from the circle, central differences, until the
+   energy has converged. */
+typedef struct rbc_relax_config {
+    rbc_membrane membrane;
+    double mass;       /* m per node, kg per m of depth       (2e-5)   */
+    double damping;    /* gamma per node, N s/m^2             (8.8e-5) */
+    double dt;         /* s; 0 picks 0.5 of the stability bound  (0)   */
+    double ramp_time;  /* s_e goes from s_0 to membrane.area_rest over this
+                          time, s; < 0: one damping time m/gamma    (-1) */
+    double tol;        /* stop when the mechanical energy changes by less
+                          than tol (relative) over 1/4 of the damping time */
+    long max_steps;    /* RBC_ERROR_NOT_CONVERGED past this   (2e7)    */
+    int history_every; /* steps between energy-history samples (100)   */
+} rbc_relax_config;
+
+typedef struct rbc_relax_result {
+    long steps;
+    double time, dt;   /* simulated time and step, s */
+    rbc_energy energy; /* final elastic energy       */
+    double kinetic;    /* final kinetic energy, J/m  */
+} rbc_relax_result;
+
+RBC_IB_DEF rbc_relax_config rbc_relax_config_init(double s_star);
+/* x, y: N doubles each, the rest shape centred at (0, 0) on return.
+   history (may be NULL): up to history_capacity samples of
+   (t, E_elastic, E_kinetic), count in *history_count. */
+RBC_IB_DEF int rbc_relax(const rbc_relax_config *c, double *x, double *y, rbc_relax_result *res,
+                         double *history, int history_capacity, int *history_count, char *message,
+                         size_t message_size);
+
+/* ---- simulation: fluid + cells (paper 2.2-2.3) ---------------------------- */
+typedef struct rbc_sim rbc_sim;
+
+typedef struct rbc_sim_config {
+    rbc_fluid_config fluid;
+    int check_every; /* full self-intersection check of every cell each n steps (50) */
+} rbc_sim_config;
+
+typedef struct rbc_cell_state {
+    rbc_measures measures;
+    rbc_energy energy;
+    double marker_deg; /* polar angle of node 0 about the centroid, unwrapped */
+} rbc_cell_state;
+
+RBC_IB_DEF rbc_sim_config rbc_sim_config_init(void);
+RBC_IB_DEF int rbc_sim_create(const rbc_sim_config *config, const rbc_allocator *allocator, rbc_sim **out,
+                              char *message, size_t message_size);
+RBC_IB_DEF void rbc_sim_destroy(rbc_sim *sim);
+/* copy a cell in: N = m->nodes nodes at (x, y), m; x may lie outside [0, L)
+   (periodic). *index (may be NULL) receives the cell's index. */
+RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *sim, const rbc_membrane *m, const double *x, const double *y,
+                                int *index);
+RBC_IB_DEF int rbc_sim_step(rbc_sim *sim);
+RBC_IB_DEF rbc_fluid *rbc_sim_fluid(rbc_sim *sim);
+RBC_IB_DEF int rbc_sim_cell_count(const rbc_sim *sim);
+RBC_IB_DEF int rbc_sim_cell_nodes(const rbc_sim *sim, int cell, const double **x, const double **y, int *n);
+RBC_IB_DEF int rbc_sim_cell_state(const rbc_sim *sim, int cell, rbc_cell_state *out);
+RBC_IB_DEF double rbc_sim_time(const rbc_sim *sim);
+RBC_IB_DEF const char *rbc_sim_message(const rbc_sim *sim);
 
 #endif /* RBC_IB_H */
 
@@ -1748,16 +1850,13 @@ static int rbc__diffuse_from(rbc_fluid *f, const double *su, const double *sv)
 
 RBC_IB_DEF int rbc_fluid_diffuse(rbc_fluid *f) { return rbc__diffuse_from(f, f->u, f->v); }
 
-RBC_IB_DEF int rbc_fluid_step(rbc_fluid *f)
+/* (17) and (18) after the projection; u'' stays in work arrays that (18)
+   reads directly. */
+static int rbc__fluid_finish_step(rbc_fluid *f)
 {
     const double *su, *sv;
     double *rx, *ry;
     int rc, Q = 1;
-    if (!f) return RBC_ERROR_INVALID_ARGUMENT;
-    f->msg[0] = 0;
-    rc = rbc_fluid_project(f);
-    if (rc != RBC_SUCCESS) return rc;
-    /* (17), leaving u'' in work arrays that (18) reads directly */
     rc = rbc__advect_substeps(f, f->u, f->v, &Q);
     if (rc != RBC_SUCCESS) return rc;
     su = f->u;
@@ -1772,6 +1871,16 @@ RBC_IB_DEF int rbc_fluid_step(rbc_fluid *f)
     f->nstep += 1;
     f->t = f->nstep * f->cfg.dt;
     return RBC_SUCCESS;
+}
+
+RBC_IB_DEF int rbc_fluid_step(rbc_fluid *f)
+{
+    int rc;
+    if (!f) return RBC_ERROR_INVALID_ARGUMENT;
+    f->msg[0] = 0;
+    rc = rbc_fluid_project(f);
+    if (rc != RBC_SUCCESS) return rc;
+    return rbc__fluid_finish_step(f);
 }
 
 /* >>fluid_api ------------------------------------------------------------ */
@@ -1969,6 +2078,750 @@ RBC_IB_DEF double rbc_fluid_time(const rbc_fluid *f) { return f->t; }
 RBC_IB_DEF long rbc_fluid_steps(const rbc_fluid *f) { return f->nstep; }
 RBC_IB_DEF rbc_fluid_stats rbc_fluid_stats_get(const rbc_fluid *f) { return f->stats; }
 RBC_IB_DEF const char *rbc_fluid_message(const rbc_fluid *f) { return f ? f->msg : "fluid is NULL"; }
+
+/* >>membrane ---------------------------------------------------------------
+   Paper (5), (6), (19):
+       E_l     = k_l/2 sum_i ((l_i - l_0)/l_0)^2,   l_i = |r_{i+1} - r_i|
+       E_b     = k_b/2 sum_i tan^2(theta_i/2),      cos theta_i = a.b/(|a||b|),
+                 a = r_i - r_{i-1}, b = r_{i+1} - r_i (turning angle, rest 0)
+       Gamma_s = k_s/2 ((s - s_e)/s_e)^2,           s = 1/2 sum_i (x_i y_{i+1} - x_{i+1} y_i)
+   and F_i = -dE/dr_i, analytically:
+       spring i:  F_i += g (r_{i+1} - r_i), F_{i+1} -= g (r_{i+1} - r_i),
+                  g = k_l (l_i - l_0)/(l_0^2 l_i)
+       bending:   tan^2(theta/2) = (1 - c)/(1 + c), dE/dc = -k_b/(1 + c)^2,
+                  dc/da = b/(|a||b|) - c a/|a|^2, dc/db = a/(|a||b|) - c b/|b|^2,
+                  F_{i-1} = dE/dc dc/da, F_i = -dE/dc (dc/da - dc/db),
+                  F_{i+1} = -dE/dc dc/db
+       area:      ds/dx_i = (y_{i+1} - y_{i-1})/2, ds/dy_i = (x_{i-1} - x_{i+1})/2,
+                  F_i = -k_s (s - s_e)/s_e^2 ds/dr_i
+   l_0 is the side of the initial N-gon and does not change when the area is
+   reduced, so the perimeter is kept and the reduced area tends to s*. Every
+   term depends on differences of positions and on lengths and angles only:
+   the forces sum to zero and exert no torque. */
+#define RBC__TERM_STRETCH 1
+#define RBC__TERM_BEND 2
+#define RBC__TERM_AREA 4
+#define RBC__FOLD_EPS 1e-8 /* 1 + cos(theta) below this: theta within ~1.4e-4 rad of pi */
+
+RBC_IB_DEF rbc_membrane rbc_membrane_init(int nodes, double radius, double k, double s_star)
+{
+    rbc_membrane m;
+    memset(&m, 0, sizeof m);
+    m.nodes = nodes;
+    m.radius = radius;
+    m.kl = k;
+    m.kb = k;
+    m.ks = 1e4 * k;
+    if (nodes >= 3) {
+        m.l0 = 2.0 * radius * sin(RBC__PI / nodes);
+        m.area_rest = s_star * 0.5 * nodes * radius * radius * sin(2.0 * RBC__PI / nodes);
+    }
+    return m;
+}
+
+static int rbc__membrane_terms(const rbc_membrane *m, const double *x, const double *y, double *fx, double *fy,
+                               rbc_energy *e, int terms, int *bad_node)
+{
+    const int n = m->nodes;
+    double El = 0, Eb = 0, Ea = 0;
+    int i;
+    if (fx) memset(fx, 0, (size_t)n * sizeof(double));
+    if (fy) memset(fy, 0, (size_t)n * sizeof(double));
+    if (terms & RBC__TERM_STRETCH)
+        for (i = 0; i < n; ++i) {
+            const int j = i + 1 == n ? 0 : i + 1;
+            const double dx = x[j] - x[i], dy = y[j] - y[i], l = sqrt(dx * dx + dy * dy);
+            const double d = (l - m->l0) / m->l0;
+            if (!(l > 0)) {
+                if (bad_node) *bad_node = i;
+                return RBC_ERROR_MEMBRANE_FOLDED;
+            }
+            El += 0.5 * m->kl * d * d;
+            if (fx) {
+                const double g = m->kl * d / (m->l0 * l);
+                fx[i] += g * dx;
+                fy[i] += g * dy;
+                fx[j] -= g * dx;
+                fy[j] -= g * dy;
+            }
+        }
+    if (terms & RBC__TERM_BEND)
+        for (i = 0; i < n; ++i) {
+            const int p = i == 0 ? n - 1 : i - 1, q = i + 1 == n ? 0 : i + 1;
+            const double ax = x[i] - x[p], ay = y[i] - y[p], bx = x[q] - x[i], by = y[q] - y[i];
+            const double la2 = ax * ax + ay * ay, lb2 = bx * bx + by * by, lab = sqrt(la2 * lb2);
+            double c, dEdc;
+            if (!(lab > 0)) {
+                if (bad_node) *bad_node = i;
+                return RBC_ERROR_MEMBRANE_FOLDED;
+            }
+            c = (ax * bx + ay * by) / lab;
+            if (!(1.0 + c > RBC__FOLD_EPS)) {
+                if (bad_node) *bad_node = i;
+                return RBC_ERROR_MEMBRANE_FOLDED;
+            }
+            Eb += 0.5 * m->kb * (1.0 - c) / (1.0 + c);
+            if (fx) {
+                const double dcax = bx / lab - c * ax / la2, dcay = by / lab - c * ay / la2;
+                const double dcbx = ax / lab - c * bx / lb2, dcby = ay / lab - c * by / lb2;
+                dEdc = -m->kb / ((1.0 + c) * (1.0 + c));
+                fx[p] += dEdc * dcax;
+                fy[p] += dEdc * dcay;
+                fx[i] -= dEdc * (dcax - dcbx);
+                fy[i] -= dEdc * (dcay - dcby);
+                fx[q] -= dEdc * dcbx;
+                fy[q] -= dEdc * dcby;
+            }
+        }
+    if (terms & RBC__TERM_AREA) {
+        /* shoelace relative to node 0: the same area, fewer cancelling digits */
+        double s = 0, g;
+        for (i = 0; i < n; ++i) {
+            const int j = i + 1 == n ? 0 : i + 1;
+            s += (x[i] - x[0]) * (y[j] - y[0]) - (x[j] - x[0]) * (y[i] - y[0]);
+        }
+        s *= 0.5;
+        Ea = 0.5 * m->ks * ((s - m->area_rest) / m->area_rest) * ((s - m->area_rest) / m->area_rest);
+        g = m->ks * (s - m->area_rest) / (m->area_rest * m->area_rest);
+        if (fx)
+            for (i = 0; i < n; ++i) {
+                const int p = i == 0 ? n - 1 : i - 1, q = i + 1 == n ? 0 : i + 1;
+                fx[i] -= g * 0.5 * (y[q] - y[p]);
+                fy[i] -= g * 0.5 * (x[p] - x[q]);
+            }
+    }
+    if (e) {
+        e->stretch = El;
+        e->bend = Eb;
+        e->area = Ea;
+        e->total = El + Eb + Ea;
+    }
+    return RBC_SUCCESS;
+}
+
+RBC_IB_DEF int rbc_membrane_forces(const rbc_membrane *m, const double *x, const double *y, double *fx,
+                                   double *fy, rbc_energy *e)
+{
+    if (!m || !x || !y || m->nodes < 3 || (fx == NULL) != (fy == NULL)) return RBC_ERROR_INVALID_ARGUMENT;
+    return rbc__membrane_terms(m, x, y, fx, fy, e, RBC__TERM_STRETCH | RBC__TERM_BEND | RBC__TERM_AREA, NULL);
+}
+
+/* Polygon moments about the mean node (for precision), then shifted:
+   A = 1/2 sum c_i, c_i = x_i y_{i+1} - x_{i+1} y_i,
+   A cx = 1/6 sum (x_i + x_{i+1}) c_i,
+   int x^2 = 1/12 sum (x_i^2 + x_i x_{i+1} + x_{i+1}^2) c_i, likewise y^2,
+   int xy = 1/24 sum (x_i y_{i+1} + 2 x_i y_i + 2 x_{i+1} y_{i+1} + x_{i+1} y_i) c_i.
+   The long axis is the eigenvector of the central second moments with the
+   larger eigenvalue: angle = atan2(2 Sxy, Sxx - Syy)/2. */
+RBC_IB_DEF int rbc_polygon_measures(int n, const double *x, const double *y, rbc_measures *o)
+{
+    double xm = 0, ym = 0, A = 0, Cx = 0, Cy = 0, Ixx = 0, Iyy = 0, Ixy = 0, P = 0, sxx, syy, sxy, ang;
+    int i;
+    if (n < 3 || !x || !y || !o) return RBC_ERROR_INVALID_ARGUMENT;
+    for (i = 0; i < n; ++i) xm += x[i], ym += y[i];
+    xm /= n;
+    ym /= n;
+    for (i = 0; i < n; ++i) {
+        const int j = i + 1 == n ? 0 : i + 1;
+        const double xi = x[i] - xm, yi = y[i] - ym, xj = x[j] - xm, yj = y[j] - ym;
+        const double c = xi * yj - xj * yi;
+        A += c;
+        Cx += (xi + xj) * c;
+        Cy += (yi + yj) * c;
+        Ixx += (xi * xi + xi * xj + xj * xj) * c;
+        Iyy += (yi * yi + yi * yj + yj * yj) * c;
+        Ixy += (xi * yj + 2 * xi * yi + 2 * xj * yj + xj * yi) * c;
+        P += sqrt((xj - xi) * (xj - xi) + (yj - yi) * (yj - yi));
+    }
+    A *= 0.5;
+    if (!(A > 0)) return RBC_ERROR_MEMBRANE_SELF_INTERSECTING;
+    Cx /= 6 * A;
+    Cy /= 6 * A;
+    sxx = Ixx / (12 * A) - Cx * Cx;
+    syy = Iyy / (12 * A) - Cy * Cy;
+    sxy = Ixy / (24 * A) - Cx * Cy;
+    ang = 0.5 * atan2(2 * sxy, sxx - syy) * 180.0 / RBC__PI;
+    if (ang <= -90.0) ang += 180.0;
+    o->area = A;
+    o->perimeter = P;
+    o->reduced_area = 4 * RBC__PI * A / (P * P);
+    o->cx = Cx + xm;
+    o->cy = Cy + ym;
+    o->angle_deg = ang;
+    return RBC_SUCCESS;
+}
+
+static double rbc__orient(double ax, double ay, double bx, double by, double cx, double cy)
+{
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+}
+
+RBC_IB_DEF int rbc_polygon_check(int n, const double *x, const double *y)
+{
+    rbc_measures m;
+    int i, j, rc = rbc_polygon_measures(n, x, y, &m);
+    if (rc != RBC_SUCCESS) return rc;
+    /* proper crossing of two non-adjacent springs (O(N^2), N ~ 100) */
+    for (i = 0; i < n; ++i) {
+        const int i1 = i + 1 == n ? 0 : i + 1;
+        for (j = i + 2; j < n; ++j) {
+            const int j1 = j + 1 == n ? 0 : j + 1;
+            double o1, o2, o3, o4;
+            if (j1 == i) continue; /* adjacent through the wrap */
+            o1 = rbc__orient(x[i], y[i], x[i1], y[i1], x[j], y[j]);
+            o2 = rbc__orient(x[i], y[i], x[i1], y[i1], x[j1], y[j1]);
+            o3 = rbc__orient(x[j], y[j], x[j1], y[j1], x[i], y[i]);
+            o4 = rbc__orient(x[j], y[j], x[j1], y[j1], x[i1], y[i1]);
+            if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
+                return RBC_ERROR_MEMBRANE_SELF_INTERSECTING;
+        }
+    }
+    return RBC_SUCCESS;
+}
+
+static int rbc__check_membrane(const rbc_membrane *m, char *msg, size_t n)
+{
+#define RBC__MREQ(cond, ...)                   \
+    do {                                      \
+        if (!(cond)) {                        \
+            rbc__format(msg, n, __VA_ARGS__); \
+            return RBC_ERROR_INVALID_ARGUMENT; \
+        }                                     \
+    } while (0)
+    RBC__MREQ(m->nodes >= 3 && m->nodes <= 1000000, "rbc_membrane.nodes = %d: must be in [3, 1e6]", m->nodes);
+    RBC__MREQ(rbc__isfinite(m->kl) && m->kl >= 0, "rbc_membrane.kl = %g J/m: must be finite and >= 0", m->kl);
+    RBC__MREQ(rbc__isfinite(m->kb) && m->kb >= 0, "rbc_membrane.kb = %g J/m: must be finite and >= 0", m->kb);
+    RBC__MREQ(rbc__isfinite(m->ks) && m->ks >= 0, "rbc_membrane.ks = %g J/m: must be finite and >= 0", m->ks);
+    RBC__MREQ(rbc__isfinite(m->l0) && m->l0 > 0, "rbc_membrane.l0 = %g m: must be finite and > 0", m->l0);
+    RBC__MREQ(rbc__isfinite(m->area_rest) && m->area_rest > 0,
+              "rbc_membrane.area_rest = %g m^2: must be finite and > 0", m->area_rest);
+#undef RBC__MREQ
+    return RBC_SUCCESS;
+}
+
+/* >>relax ------------------------------------------------------------------
+   Rest shapes, paper (21): m r'' + gamma r' = F(r), from the circle, with
+   the area penalty (19) pulling s to s_e. Second-order central differences:
+       m (r+ - 2r + r-)/dt^2 + gamma (r+ - r-)/(2 dt) = F(r).
+   Units: m and gamma are per node and per metre of depth, read like the
+   moduli in the paper's CGS-per-cm convention: 2.0e-4 g -> 2e-5 kg/m and
+   8.8e-7 "N s/m" -> 8.8e-5 N s/m^2. Only ratios matter for the path (gamma/m
+   sets the decay time 2m/gamma = 0.45 s), and the final shape is the
+   energy minimum. Every mode is under-damped, so the elastic energy may
+   oscillate while the mechanical energy E + (m/2)|r'|^2 decreases.
+   dt (if 0): half the explicit stability limit 2 sqrt(m/K), with the
+   stiffness bound K = (4 k_l + 16 k_b)/l_0^2 + k_s |grad s|^2/s_e^2.
+   Converged: the mechanical energy changes by less than tol (relative)
+   over a quarter of the damping time m/gamma, after the ramp.
+   The area is reduced gradually: s_e(t) goes linearly from s_0 to s* s_0
+   over ramp_time (default one damping time). Imposed at t = 0, the penalty
+   would hold k_s/2 (1 - 1/s*)^2 ~ 1e4 times the final elastic energy, which
+   the under-damped chain turns into kinetic energy until it folds; ramped,
+   the reduction is quasi-static (the slowest shape modes oscillate with
+   periods ~ 10 ms << m/gamma). The start-up is the ramp. */
+RBC_IB_DEF rbc_relax_config rbc_relax_config_init(double s_star)
+{
+    rbc_relax_config c;
+    memset(&c, 0, sizeof c);
+    c.membrane = rbc_membrane_init(76, 2.8e-6, 3e-10, s_star);
+    c.mass = 2e-5;
+    c.damping = 8.8e-5;
+    c.dt = 0;
+    c.ramp_time = -1;
+    c.tol = 1e-9;
+    c.max_steps = 20000000L;
+    c.history_every = 100;
+    return c;
+}
+
+RBC_IB_DEF int rbc_relax(const rbc_relax_config *c, double *x, double *y, rbc_relax_result *res, double *history,
+                         int history_capacity, int *history_count, char *msg, size_t msg_size)
+{
+    const rbc_membrane *mb;
+    rbc_membrane work; /* with the ramped s_e */
+    double *buf, *xp, *yp, *fx, *fy;
+    double dt, A, B, C, t = 0, Ewin = -1, grad2 = 0, s0, ramp;
+    long step, window;
+    int n, i, rc, nh = 0, bad = -1;
+    rbc_energy e;
+    if (history_count) *history_count = 0;
+    if (!c || !x || !y) {
+        rbc__format(msg, msg_size, "rbc_relax: NULL argument");
+        return RBC_ERROR_INVALID_ARGUMENT;
+    }
+    mb = &c->membrane;
+    if ((rc = rbc__check_membrane(mb, msg, msg_size)) != RBC_SUCCESS) return rc;
+    if (!(rbc__isfinite(mb->radius) && mb->radius > 0)) {
+        rbc__format(msg, msg_size, "rbc_membrane.radius = %g m: must be finite and > 0", mb->radius);
+        return RBC_ERROR_INVALID_ARGUMENT;
+    }
+    if (!(rbc__isfinite(c->mass) && c->mass > 0) || !(rbc__isfinite(c->damping) && c->damping > 0)) {
+        rbc__format(msg, msg_size, "rbc_relax_config: mass = %g kg/m and damping = %g N s/m^2 must be > 0", c->mass,
+                    c->damping);
+        return RBC_ERROR_INVALID_ARGUMENT;
+    }
+    if (!(rbc__isfinite(c->dt) && c->dt >= 0) || !(c->tol > 0) || c->max_steps < 1 || !rbc__isfinite(c->ramp_time)) {
+        rbc__format(msg, msg_size, "rbc_relax_config: dt = %g s must be >= 0 (0: automatic), tol = %g > 0, max_steps = %ld >= 1",
+                    c->dt, c->tol, c->max_steps);
+        return RBC_ERROR_INVALID_ARGUMENT;
+    }
+    n = mb->nodes;
+    buf = (double *)RBC_MALLOC(sizeof(double) * 4 * (size_t)n);
+    if (!buf) {
+        rbc__format(msg, msg_size, "rbc_relax: out of memory");
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    xp = buf;
+    yp = buf + n;
+    fx = buf + 2 * n;
+    fy = buf + 3 * n;
+    for (i = 0; i < n; ++i) {
+        x[i] = xp[i] = mb->radius * cos(2 * RBC__PI * i / n);
+        y[i] = yp[i] = mb->radius * sin(2 * RBC__PI * i / n);
+    }
+    for (i = 0; i < n; ++i) {
+        const int p = i == 0 ? n - 1 : i - 1, q = i + 1 == n ? 0 : i + 1;
+        grad2 += 0.25 * ((y[q] - y[p]) * (y[q] - y[p]) + (x[p] - x[q]) * (x[p] - x[q]));
+    }
+    s0 = 0.5 * n * mb->radius * mb->radius * sin(2 * RBC__PI / n);
+    dt = c->dt;
+    if (dt == 0) {
+        /* + the pressure term |dGamma/ds| |d2s/dr2|, |d2s/dr2| <= 1 */
+        const double K = (4 * mb->kl + 16 * mb->kb) / (mb->l0 * mb->l0) +
+                         mb->ks * grad2 / (mb->area_rest * mb->area_rest) +
+                         mb->ks * fabs(s0 - mb->area_rest) / (mb->area_rest * mb->area_rest);
+        dt = sqrt(c->mass / K); /* 0.5 * 2 sqrt(m/K) */
+    }
+    ramp = c->ramp_time < 0 ? c->mass / c->damping : c->ramp_time;
+    work = *mb;
+    A = c->mass / (dt * dt) + c->damping / (2 * dt);
+    B = 2 * c->mass / (dt * dt);
+    C = c->mass / (dt * dt) - c->damping / (2 * dt);
+    window = (long)ceil(0.25 * c->mass / c->damping / dt);
+    if (window < 10) window = 10;
+    for (step = 0; step < c->max_steps; ++step) {
+        double ke = 0;
+        work.area_rest = t < ramp ? s0 + (mb->area_rest - s0) * (t / ramp) : mb->area_rest;
+        rc = rbc__membrane_terms(&work, x, y, fx, fy, &e, RBC__TERM_STRETCH | RBC__TERM_BEND | RBC__TERM_AREA, &bad);
+        if (rc != RBC_SUCCESS) {
+            rbc__format(msg, msg_size, "rbc_relax: the membrane folded at node %d after %ld steps (t = %g s, dt = %g s)",
+                        bad, step, t, dt);
+            RBC_FREE(buf);
+            return rc;
+        }
+        for (i = 0; i < n; ++i) {
+            const double xn = (fx[i] + B * x[i] - C * xp[i]) / A, yn = (fy[i] + B * y[i] - C * yp[i]) / A;
+            const double vx = (xn - xp[i]) / (2 * dt), vy = (yn - yp[i]) / (2 * dt);
+            ke += 0.5 * c->mass * (vx * vx + vy * vy);
+            xp[i] = x[i];
+            yp[i] = y[i];
+            x[i] = xn;
+            y[i] = yn;
+        }
+        if (!rbc__isfinite(ke) || !rbc__isfinite(e.total)) {
+            rbc__format(msg, msg_size, "rbc_relax: non-finite energy after %ld steps (dt = %g s too large?)", step, dt);
+            RBC_FREE(buf);
+            return RBC_ERROR_NONFINITE;
+        }
+        if (history && c->history_every > 0 && step % c->history_every == 0 && nh < history_capacity) {
+            history[3 * nh] = t;
+            history[3 * nh + 1] = e.total;
+            history[3 * nh + 2] = ke;
+            ++nh;
+        }
+        t += dt;
+        if ((step + 1) % window == 0 && t > ramp) {
+            const double Em = e.total + ke;
+            if (Ewin >= 0 && fabs(Em - Ewin) <= c->tol * Em) {
+                if (res) {
+                    res->steps = step + 1;
+                    res->time = t;
+                    res->dt = dt;
+                    res->energy = e;
+                    res->kinetic = ke;
+                }
+                break;
+            }
+            Ewin = Em;
+        }
+    }
+    if (history_count) *history_count = nh;
+    if (step == c->max_steps) {
+        rbc__format(msg, msg_size, "rbc_relax: energy not converged to %g after %ld steps (t = %g s)", c->tol, step, t);
+        RBC_FREE(buf);
+        return RBC_ERROR_NOT_CONVERGED;
+    }
+    {
+        rbc_measures me;
+        rbc_polygon_measures(n, x, y, &me);
+        for (i = 0; i < n; ++i) x[i] -= me.cx, y[i] -= me.cy;
+    }
+    RBC_FREE(buf);
+    return RBC_SUCCESS;
+}
+
+/* >>ib ---------------------------------------------------------------------
+   Immersed boundary transfer, paper (8)-(12), with the cosine kernel
+       delta_h(z) = (1 + cos(pi z/2h))/(4h),  |z| <= 2h,
+   D_h = delta_h(x) delta_h(y). For a node X the four grid points within 2h
+   in each direction have weights h delta_h = (1 + c, 1 + s, 1 - c, 1 - s)/4
+   with c, s the cosine and sine of one angle: they sum to 1 exactly, so
+   sum_x h^2 D_h(X - x) = 1 (periodic wrap in x).
+   Spreading f(x) = sum_X F(X) D_h(X - x) is a force density (N/m^3, entering
+   (18) with the nodal quadrature h^2), interpolation U(X) = sum_x h^2 u(x) D_h:
+   the two use the same weights, so sum_X U.F = sum_x h^2 u.f exactly.
+   Walls: the wall rows carry u = g and are not unknowns of (18), so force put
+   there would be lost. Near a wall the y-weights are restricted to the
+   interior rows 1..ny-1 and renormalized to sum 1: no force is lost, the
+   pair stays adjoint, a constant field interpolates exactly. A node at or
+   past a wall is RBC_ERROR_NODE_AT_WALL. */
+typedef struct rbc__ibw {
+    int i0, j0;          /* first grid column (wrapped) and row */
+    double wx[4], wy[4]; /* weights, each set sums to 1          */
+} rbc__ibw;
+
+static void rbc__ib_weights(const rbc_fluid *f, double X, double Y, rbc__ibw *w)
+{
+    const double h = f->h;
+    const double xs = X / h, ys = Y / h, fxl = floor(xs), fyl = floor(ys);
+    const double tx = 0.5 * RBC__PI * (1.0 + xs - fxl), ty = 0.5 * RBC__PI * (1.0 + ys - fyl);
+    const double cx = cos(tx), sx = sin(tx), cy = cos(ty), sy = sin(ty);
+    double sum = 0;
+    int k;
+    w->i0 = (int)(((long)fxl - 1) % f->nx);
+    if (w->i0 < 0) w->i0 += f->nx;
+    w->j0 = (int)fyl - 1;
+    w->wx[0] = 0.25 * (1 + cx);
+    w->wx[1] = 0.25 * (1 + sx);
+    w->wx[2] = 0.25 * (1 - cx);
+    w->wx[3] = 0.25 * (1 - sx);
+    w->wy[0] = 0.25 * (1 + cy);
+    w->wy[1] = 0.25 * (1 + sy);
+    w->wy[2] = 0.25 * (1 - cy);
+    w->wy[3] = 0.25 * (1 - sy);
+    for (k = 0; k < 4; ++k) {
+        const int j = w->j0 + k;
+        if (j < 1 || j > f->ny - 1) w->wy[k] = 0;
+        sum += w->wy[k];
+    }
+    if (sum != 1.0)
+        for (k = 0; k < 4; ++k) w->wy[k] /= sum;
+}
+
+static void rbc__ib_interp(const rbc_fluid *f, const rbc__ibw *w, double *U, double *V)
+{
+    double su = 0, sv = 0;
+    int a, b;
+    for (a = 0; a < 4; ++a) {
+        const int j = w->j0 + a;
+        double ru = 0, rv = 0;
+        if (w->wy[a] == 0) continue;
+        for (b = 0; b < 4; ++b) {
+            int i = w->i0 + b;
+            size_t k;
+            if (i >= f->nx) i -= f->nx;
+            k = (size_t)j * f->nx + i;
+            ru += w->wx[b] * f->u[k];
+            rv += w->wx[b] * f->v[k];
+        }
+        su += w->wy[a] * ru;
+        sv += w->wy[a] * rv;
+    }
+    *U = su;
+    *V = sv;
+}
+
+static void rbc__ib_spread(rbc_fluid *f, const rbc__ibw *w, double Fx, double Fy)
+{
+    const double ih2 = 1.0 / (f->h * f->h);
+    int a, b;
+    for (a = 0; a < 4; ++a) {
+        const int j = w->j0 + a;
+        if (w->wy[a] == 0) continue;
+        for (b = 0; b < 4; ++b) {
+            int i = w->i0 + b;
+            size_t k;
+            const double d = w->wx[b] * w->wy[a] * ih2;
+            if (i >= f->nx) i -= f->nx;
+            k = (size_t)j * f->nx + i;
+            f->fx[k] += Fx * d;
+            f->fy[k] += Fy * d;
+        }
+    }
+}
+
+static void rbc__ib_zero_patch(rbc_fluid *f, int i0, int j0)
+{
+    int a, b;
+    for (a = 0; a < 4; ++a) {
+        const int j = j0 + a;
+        if (j < 1 || j > f->ny - 1) continue;
+        for (b = 0; b < 4; ++b) {
+            int i = i0 + b;
+            if (i >= f->nx) i -= f->nx;
+            f->fx[(size_t)j * f->nx + i] = 0;
+            f->fy[(size_t)j * f->nx + i] = 0;
+        }
+    }
+}
+
+/* >>sim --------------------------------------------------------------------
+   One step n -> n+1, in the paper's order (section 2.3):
+     1. (16) projection with the wall speeds g^{n+1};
+     2. interpolate u' at the nodes (11), move them X += dt U (12), forces
+        (20) at the new positions, spread them (8) into the force field;
+     3. (17) advection, 4. (18) diffusion with that force. */
+typedef struct rbc__cell {
+    rbc_membrane m;
+    double *x, *y, *fx, *fy; /* nodes and their forces                  */
+    int *pi, *pj;            /* kernel patch of the last spread per node */
+    int spread;              /* patches valid                            */
+    rbc_cell_state state;
+    double marker_prev; /* last polar angle of node 0, rad */
+} rbc__cell;
+
+struct rbc_sim {
+    rbc__mem mem;
+    rbc_sim_config cfg;
+    rbc_fluid *fluid;
+    rbc__cell *cells;
+    int ncell, cap;
+    long nstep;
+    char msg[512];
+};
+
+RBC_IB_DEF rbc_sim_config rbc_sim_config_init(void)
+{
+    rbc_sim_config c;
+    memset(&c, 0, sizeof c);
+    c.fluid = rbc_fluid_config_init();
+    c.check_every = 50;
+    return c;
+}
+
+RBC_IB_DEF int rbc_sim_create(const rbc_sim_config *cfg, const rbc_allocator *allocator, rbc_sim **out, char *message,
+                              size_t message_size)
+{
+    rbc__mem mem;
+    rbc_sim *s;
+    int rc;
+    if (message && message_size) message[0] = 0;
+    if (!out || !cfg) {
+        rbc__format(message, message_size, "rbc_sim_create: NULL argument");
+        return RBC_ERROR_INVALID_ARGUMENT;
+    }
+    *out = NULL;
+    if (cfg->check_every < 0) {
+        rbc__format(message, message_size, "rbc_sim_config.check_every = %d: must be >= 0 (0: never)", cfg->check_every);
+        return RBC_ERROR_INVALID_ARGUMENT;
+    }
+    memset(&mem, 0, sizeof mem);
+    if (allocator && allocator->alloc && allocator->free) mem.a = *allocator;
+    s = (rbc_sim *)rbc__alloc(&mem, sizeof *s);
+    if (!s) {
+        rbc__format(message, message_size, "rbc_sim_create: out of memory");
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    memset(s, 0, sizeof *s);
+    s->mem = mem;
+    s->cfg = *cfg;
+    rc = rbc_fluid_create(&cfg->fluid, allocator, &s->fluid, message, message_size);
+    if (rc != RBC_SUCCESS) {
+        rbc__free(&mem, s);
+        return rc;
+    }
+    *out = s;
+    return RBC_SUCCESS;
+}
+
+static void rbc__cell_free(const rbc__mem *mem, rbc__cell *c)
+{
+    rbc__free(mem, c->x);
+    rbc__free(mem, c->pi);
+}
+
+RBC_IB_DEF void rbc_sim_destroy(rbc_sim *s)
+{
+    rbc__mem mem;
+    int i;
+    if (!s) return;
+    mem = s->mem;
+    for (i = 0; i < s->ncell; ++i) rbc__cell_free(&mem, &s->cells[i]);
+    rbc__free(&mem, s->cells);
+    rbc_fluid_destroy(s->fluid);
+    rbc__free(&mem, s);
+}
+
+static void rbc__cell_update_state(rbc__cell *c)
+{
+    rbc_measures me;
+    double a, d;
+    if (rbc_polygon_measures(c->m.nodes, c->x, c->y, &me) != RBC_SUCCESS) return;
+    c->state.measures = me;
+    a = atan2(c->y[0] - me.cy, c->x[0] - me.cx);
+    d = a - c->marker_prev;
+    while (d > RBC__PI) d -= 2 * RBC__PI;
+    while (d <= -RBC__PI) d += 2 * RBC__PI;
+    c->state.marker_deg += d * 180.0 / RBC__PI;
+    c->marker_prev = a;
+}
+
+RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *s, const rbc_membrane *m, const double *x, const double *y, int *index)
+{
+    rbc__cell *c;
+    const double H = s ? s->fluid->cfg.height : 0;
+    int i, n, rc;
+    if (!s || !m || !x || !y) return RBC_ERROR_INVALID_ARGUMENT;
+    if ((rc = rbc__check_membrane(m, s->msg, sizeof s->msg)) != RBC_SUCCESS) return rc;
+    n = m->nodes;
+    for (i = 0; i < n; ++i) {
+        if (!rbc__isfinite(x[i]) || !rbc__isfinite(y[i])) {
+            rbc__format(s->msg, sizeof s->msg, "rbc_sim_add_cell: node %d of the new cell is not finite", i);
+            return RBC_ERROR_INVALID_ARGUMENT;
+        }
+        if (!(y[i] > 0 && y[i] < H)) {
+            rbc__format(s->msg, sizeof s->msg,
+                        "rbc_sim_add_cell: node %d of the new cell at y = %g m is not strictly between the walls (0, %g m)",
+                        i, y[i], H);
+            return RBC_ERROR_NODE_AT_WALL;
+        }
+    }
+    if ((rc = rbc_polygon_check(n, x, y)) != RBC_SUCCESS) {
+        rbc__format(s->msg, sizeof s->msg,
+                    "rbc_sim_add_cell: the nodes do not form a simple counter-clockwise polygon (%s)",
+                    rbc_result_string(rc));
+        return rc;
+    }
+    if (s->ncell == s->cap) {
+        const int cap = s->cap ? 2 * s->cap : 4;
+        rbc__cell *nc = (rbc__cell *)rbc__alloc(&s->mem, sizeof(rbc__cell) * (size_t)cap);
+        if (!nc) return RBC_ERROR_OUT_OF_MEMORY;
+        if (s->ncell) memcpy(nc, s->cells, sizeof(rbc__cell) * (size_t)s->ncell);
+        rbc__free(&s->mem, s->cells);
+        s->cells = nc;
+        s->cap = cap;
+    }
+    c = &s->cells[s->ncell];
+    memset(c, 0, sizeof *c);
+    c->m = *m;
+    c->x = rbc__alloc_doubles(&s->mem, 4 * (size_t)n);
+    c->pi = (int *)rbc__alloc(&s->mem, sizeof(int) * 2 * (size_t)n);
+    if (!c->x || !c->pi) {
+        rbc__cell_free(&s->mem, c);
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    c->y = c->x + n;
+    c->fx = c->x + 2 * n;
+    c->fy = c->x + 3 * n;
+    c->pj = c->pi + n;
+    memcpy(c->x, x, sizeof(double) * (size_t)n);
+    memcpy(c->y, y, sizeof(double) * (size_t)n);
+    rbc__membrane_terms(&c->m, c->x, c->y, NULL, NULL, &c->state.energy,
+                        RBC__TERM_STRETCH | RBC__TERM_BEND | RBC__TERM_AREA, NULL);
+    rbc__cell_update_state(c);
+    c->state.marker_deg = c->marker_prev * 180.0 / RBC__PI;
+    if (index) *index = s->ncell;
+    s->ncell += 1;
+    return RBC_SUCCESS;
+}
+
+RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
+{
+    rbc_fluid *f;
+    double dt, H;
+    int ci, i, rc;
+    if (!s) return RBC_ERROR_INVALID_ARGUMENT;
+    f = s->fluid;
+    dt = f->cfg.dt;
+    H = f->cfg.height;
+    s->msg[0] = 0;
+    /* 1. (16) */
+    if ((rc = rbc_fluid_project(f)) != RBC_SUCCESS) {
+        rbc__format(s->msg, sizeof s->msg, "%s", f->msg);
+        return rc;
+    }
+    /* 2. (11)-(12), then (20) and (8) */
+    for (ci = 0; ci < s->ncell; ++ci) {
+        rbc__cell *c = &s->cells[ci];
+        for (i = 0; i < c->m.nodes; ++i) {
+            rbc__ibw w;
+            double U, V;
+            rbc__ib_weights(f, c->x[i], c->y[i], &w);
+            rbc__ib_interp(f, &w, &U, &V);
+            c->fx[i] = c->x[i] + dt * U; /* new positions, kept here until all are valid */
+            c->fy[i] = c->y[i] + dt * V;
+            if (!(c->fy[i] > 0 && c->fy[i] < H) || !rbc__isfinite(c->fx[i])) {
+                rbc__format(s->msg, sizeof s->msg,
+                            "step %ld: node %d of cell %d would move to (%g, %g) m, at or past a wall (0 < y < %g m)",
+                            s->nstep + 1, i, ci, c->fx[i], c->fy[i], H);
+                return RBC_ERROR_NODE_AT_WALL;
+            }
+        }
+    }
+    for (ci = 0; ci < s->ncell; ++ci) {
+        rbc__cell *c = &s->cells[ci];
+        int bad = -1;
+        memcpy(c->x, c->fx, sizeof(double) * (size_t)c->m.nodes);
+        memcpy(c->y, c->fy, sizeof(double) * (size_t)c->m.nodes);
+        rc = rbc__membrane_terms(&c->m, c->x, c->y, c->fx, c->fy, &c->state.energy,
+                                 RBC__TERM_STRETCH | RBC__TERM_BEND | RBC__TERM_AREA, &bad);
+        if (rc != RBC_SUCCESS) {
+            rbc__format(s->msg, sizeof s->msg, "step %ld: cell %d folded at node %d", s->nstep + 1, ci, bad);
+            return rc;
+        }
+        if (s->cfg.check_every > 0 && (s->nstep + 1) % s->cfg.check_every == 0 &&
+            (rc = rbc_polygon_check(c->m.nodes, c->x, c->y)) != RBC_SUCCESS) {
+            rbc__format(s->msg, sizeof s->msg, "step %ld: cell %d: %s", s->nstep + 1, ci, rbc_result_string(rc));
+            return rc;
+        }
+        rbc__cell_update_state(c);
+    }
+    /* the force field holds only the IB force: clear last step's patches */
+    for (ci = 0; ci < s->ncell; ++ci) {
+        rbc__cell *c = &s->cells[ci];
+        if (c->spread)
+            for (i = 0; i < c->m.nodes; ++i) rbc__ib_zero_patch(f, c->pi[i], c->pj[i]);
+    }
+    for (ci = 0; ci < s->ncell; ++ci) {
+        rbc__cell *c = &s->cells[ci];
+        for (i = 0; i < c->m.nodes; ++i) {
+            rbc__ibw w;
+            rbc__ib_weights(f, c->x[i], c->y[i], &w);
+            rbc__ib_spread(f, &w, c->fx[i], c->fy[i]);
+            c->pi[i] = w.i0;
+            c->pj[i] = w.j0;
+        }
+        c->spread = 1;
+    }
+    /* 3.-4. (17), (18) */
+    if ((rc = rbc__fluid_finish_step(f)) != RBC_SUCCESS) {
+        rbc__format(s->msg, sizeof s->msg, "%s", f->msg);
+        return rc;
+    }
+    s->nstep += 1;
+    return RBC_SUCCESS;
+}
+
+RBC_IB_DEF rbc_fluid *rbc_sim_fluid(rbc_sim *s) { return s ? s->fluid : NULL; }
+RBC_IB_DEF int rbc_sim_cell_count(const rbc_sim *s) { return s ? s->ncell : 0; }
+RBC_IB_DEF double rbc_sim_time(const rbc_sim *s) { return s ? s->fluid->t : 0; }
+RBC_IB_DEF const char *rbc_sim_message(const rbc_sim *s) { return s ? s->msg : "sim is NULL"; }
+
+RBC_IB_DEF int rbc_sim_cell_nodes(const rbc_sim *s, int cell, const double **x, const double **y, int *n)
+{
+    if (!s || cell < 0 || cell >= s->ncell) return RBC_ERROR_INVALID_ARGUMENT;
+    if (x) *x = s->cells[cell].x;
+    if (y) *y = s->cells[cell].y;
+    if (n) *n = s->cells[cell].m.nodes;
+    return RBC_SUCCESS;
+}
+
+RBC_IB_DEF int rbc_sim_cell_state(const rbc_sim *s, int cell, rbc_cell_state *out)
+{
+    if (!s || !out || cell < 0 || cell >= s->ncell) return RBC_ERROR_INVALID_ARGUMENT;
+    *out = s->cells[cell].state;
+    return RBC_SUCCESS;
+}
 
 #if defined(__clang__)
 #pragma clang diagnostic pop

@@ -10,10 +10,12 @@ int test_failures = 0;
 
 #include "test_fft.c"
 #include "test_fluid.c"
+#include "test_cell.c"
 
 static const test_case all_tests[] = {
     FFT_TESTS
     FLUID_TESTS
+    CELL_TESTS
 };
 
 int main(int argc, char **argv)

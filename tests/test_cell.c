@@ -1,0 +1,400 @@
+/* Verification of the red cell: membrane forces against finite differences,
+   the immersed-boundary pair (partition of unity, adjointness), rest shapes
+   (E1), a rest shape in still plasma (E2), conservation in shear (E3, short),
+   periodicity, and the error results for folded or crossing membranes. */
+
+static void perturbed_polygon(const rbc_membrane *m, unsigned long long seed, double amp, double x0, double y0,
+                              double *x, double *y)
+{
+    int i;
+    for (i = 0; i < m->nodes; ++i) {
+        const double t = 2 * RBC__PI * i / m->nodes;
+        x[i] = x0 + m->radius * cos(t) * (1 + 0.3 * cos(2 * t)) + amp * m->l0 * test_rand(&seed);
+        y[i] = y0 + m->radius * sin(t) * (1 - 0.2 * sin(3 * t)) + amp * m->l0 * test_rand(&seed);
+    }
+}
+
+/* Each force term is -dE/dr by central differences. Step eps = 1e-6 l0:
+   truncation ~ eps^2 E''' / F ~ 1e-12, round-off ~ 1e-16 l0/eps ~ 1e-10
+   relative to the force scale, so 1e-6 has a wide margin. The forces sum to
+   zero and exert no torque to round-off (1e-12 of sum |F|, sum |r x F|). */
+static void test_membrane_forces_fd(void)
+{
+    rbc_membrane m = rbc_membrane_init(40, 2.8e-6, 3e-10, 0.7);
+    double x[40], y[40], fx[40], fy[40];
+    int trial, term, i, n = m.nodes;
+    for (trial = 0; trial < 3; ++trial) {
+        for (term = 1; term <= 4; term <<= 1) {
+            double err = 0, fbig = 0, sx = 0, sy = 0, tq = 0, sabs = 0, tabs = 0, xc = 0, yc = 0;
+            perturbed_polygon(&m, 100 + trial, 0.2, 1e-5 * trial, 4e-6, x, y);
+            CHECK(rbc__membrane_terms(&m, x, y, fx, fy, NULL, term, NULL) == RBC_SUCCESS, "forces");
+            for (i = 0; i < n; ++i) fbig = fmax(fbig, hypot(fx[i], fy[i]));
+            for (i = 0; i < n; ++i) {
+                int d;
+                for (d = 0; d < 2; ++d) {
+                    double *q = d ? &y[i] : &x[i], keep = *q, ep, em;
+                    rbc_energy e;
+                    const double eps = 1e-6 * m.l0;
+                    *q = keep + eps;
+                    rbc__membrane_terms(&m, x, y, NULL, NULL, &e, term, NULL);
+                    ep = e.total;
+                    *q = keep - eps;
+                    rbc__membrane_terms(&m, x, y, NULL, NULL, &e, term, NULL);
+                    em = e.total;
+                    *q = keep;
+                    err = fmax(err, fabs(-(ep - em) / (2 * eps) - (d ? fy[i] : fx[i])));
+                }
+            }
+            for (i = 0; i < n; ++i) xc += x[i] / n, yc += y[i] / n;
+            for (i = 0; i < n; ++i) {
+                sx += fx[i];
+                sy += fy[i];
+                sabs += fabs(fx[i]) + fabs(fy[i]);
+                tq += (x[i] - xc) * fy[i] - (y[i] - yc) * fx[i];
+                tabs += fabs((x[i] - xc) * fy[i]) + fabs((y[i] - yc) * fx[i]);
+            }
+            if (trial == 0)
+                NOTE("%s: |F - (-dE/dr)|/|F|max = %.2e, |sum F|/sum|F| = %.1e, |torque|/sum|r x F| = %.1e",
+                     term == 1 ? "stretch" : term == 2 ? "bend   " : "area   ", err / fbig, hypot(sx, sy) / sabs,
+                     fabs(tq) / tabs);
+            CHECK(err <= 1e-6 * fbig, "term %d trial %d: FD error %.3g of %.3g", term, trial, err, fbig);
+            CHECK(hypot(sx, sy) <= 1e-12 * sabs, "term %d: net force %.3g of %.3g", term, hypot(sx, sy), sabs);
+            CHECK(fabs(tq) <= 1e-12 * tabs, "term %d: torque %.3g of %.3g", term, tq, tabs);
+        }
+    }
+}
+
+/* A spike (turning angle ~ pi), a zero-length spring and a figure-eight are
+   error results, not NaNs. */
+static void test_membrane_errors(void)
+{
+    rbc_membrane m = rbc_membrane_init(12, 2.8e-6, 3e-10, 1.0);
+    double x[12], y[12], fx[12], fy[12];
+    rbc_energy e;
+    int i;
+    for (i = 0; i < 12; ++i) x[i] = 2.8e-6 * cos(2 * RBC__PI * i / 12), y[i] = 2.8e-6 * sin(2 * RBC__PI * i / 12);
+    CHECK(rbc_membrane_forces(&m, x, y, fx, fy, &e) == RBC_SUCCESS, "circle");
+    CHECK(rbc_polygon_check(12, x, y) == RBC_SUCCESS, "circle is simple");
+    x[3] = x[1], y[3] = y[1]; /* node 2's springs point back on each other */
+    x[2] = 0.5 * (x[1] + x[3]) + 1e-6, y[2] = 0.5 * (y[1] + y[3]) + 1e-6;
+    CHECK(rbc_membrane_forces(&m, x, y, fx, fy, &e) == RBC_ERROR_MEMBRANE_FOLDED, "spike not detected");
+    for (i = 0; i < 12; ++i) x[i] = 2.8e-6 * cos(2 * RBC__PI * i / 12), y[i] = 2.8e-6 * sin(2 * RBC__PI * i / 12);
+    x[5] = x[4], y[5] = y[4];
+    CHECK(rbc_membrane_forces(&m, x, y, fx, fy, &e) == RBC_ERROR_MEMBRANE_FOLDED, "zero-length spring");
+    for (i = 0; i < 12; ++i) { /* figure eight: crossing, zero signed area */
+        const double t = 2 * RBC__PI * i / 12;
+        x[i] = 2.8e-6 * sin(t);
+        y[i] = 2.8e-6 * sin(t) * cos(t);
+    }
+    CHECK(rbc_polygon_check(12, x, y) != RBC_SUCCESS, "figure eight accepted");
+    for (i = 0; i < 12; ++i) { /* clockwise: negative area */
+        x[i] = 2.8e-6 * cos(-2 * RBC__PI * i / 12), y[i] = 2.8e-6 * sin(-2 * RBC__PI * i / 12);
+    }
+    CHECK(rbc_polygon_check(12, x, y) == RBC_ERROR_MEMBRANE_SELF_INTERSECTING, "clockwise accepted");
+}
+
+/* sum_x h^2 D_h(X - x) = 1 anywhere, across the periodic edge and next to
+   the walls; spreading and interpolation are adjoint. */
+static void test_ib_kernel(void)
+{
+    rbc_fluid_config c = small_config(24, 20, 0.5e-6);
+    rbc_fluid *f = make_fluid(&c);
+    unsigned long long seed = 9;
+    double worst = 0, lhs = 0, rhs = 0, scale = 0;
+    int t, a, b, k;
+    double X[50], Y[50], FX[50], FY[50];
+    if (!f) return;
+    for (t = 0; t < 2000; ++t) {
+        /* x anywhere incl. just below 0 and above L; y from 1e-3 h to H - 1e-3 h */
+        const double x = (1.2 * test_rand(&seed)) * c.length;
+        const double y = c.height * (0.5 + 0.49995 * test_rand(&seed));
+        rbc__ibw w;
+        double s = 0;
+        rbc__ib_weights(f, x, y, &w);
+        for (a = 0; a < 4; ++a)
+            for (b = 0; b < 4; ++b) s += w.wx[b] * w.wy[a];
+        worst = fmax(worst, fabs(s - 1));
+    }
+    NOTE("partition of unity: max |sum h^2 D - 1| = %.1e over 2000 points", worst);
+    CHECK(worst <= 1e-15, "sum h^2 D_h - 1 = %.3g", worst);
+    random_velocity(f, 5, 1.0);
+    memset(f->fx, 0, sizeof(double) * f->nnode);
+    memset(f->fy, 0, sizeof(double) * f->nnode);
+    for (k = 0; k < 50; ++k) {
+        rbc__ibw w;
+        X[k] = c.length * (0.5 + 0.6 * test_rand(&seed));
+        Y[k] = k < 5 ? 0.3 * f->h * (k + 1) : c.height * (0.5 + 0.45 * test_rand(&seed)); /* some at the wall */
+        FX[k] = test_rand(&seed);
+        FY[k] = test_rand(&seed);
+        rbc__ib_weights(f, X[k], Y[k], &w);
+        rbc__ib_spread(f, &w, FX[k], FY[k]);
+    }
+    for (k = 0; k < 50; ++k) {
+        rbc__ibw w;
+        double U, V;
+        rbc__ib_weights(f, X[k], Y[k], &w);
+        rbc__ib_interp(f, &w, &U, &V);
+        lhs += U * FX[k] + V * FY[k];
+        scale += fabs(U * FX[k]) + fabs(V * FY[k]);
+    }
+    for (k = 0; k < f->nnode; ++k) rhs += f->h * f->h * (f->u[k] * f->fx[k] + f->v[k] * f->fy[k]);
+    NOTE("adjointness: sum U.F = %.15e, sum h^2 u.f = %.15e", lhs, rhs);
+    CHECK(fabs(lhs - rhs) <= 1e-13 * scale, "not adjoint: %.17g vs %.17g", lhs, rhs);
+    {
+        /* no force lost: sum h^2 f = sum F, also for the nodes at the wall */
+        double sf = 0, sF = 0;
+        for (k = 0; k < f->nnode; ++k) sf += f->h * f->h * f->fx[k];
+        for (k = 0; k < 50; ++k) sF += FX[k];
+        CHECK(fabs(sf - sF) <= 1e-13 * 50, "spread force %.17g vs %.17g", sf, sF);
+    }
+    rbc_fluid_destroy(f);
+}
+
+static int concave_runs(int n, const double *x, const double *y)
+{
+    int i, runs = 0, first = 0, prev = 0;
+    for (i = 0; i < n; ++i) {
+        const int p = (i + n - 1) % n, q = (i + 1) % n;
+        const double cr = (x[i] - x[p]) * (y[q] - y[i]) - (y[i] - y[p]) * (x[q] - x[i]);
+        const int cc = cr < 0;
+        if (i == 0) first = cc;
+        else if (cc && !prev) ++runs;
+        prev = cc;
+    }
+    if (first && !prev) ++runs;
+    return runs;
+}
+
+/* E1: area reduction from the circle (paper 3.1). */
+static void test_rest_shapes(void)
+{
+    const double r0 = 2.8e-6;
+    int a, transition_ok = 1, last_biconcave = -1;
+    char line[512] = "";
+    for (a = 0; a <= 10; ++a) {
+        const double s_star = 0.5 + 0.05 * a;
+        rbc_relax_config c = rbc_relax_config_init(s_star);
+        double x[76], y[76], *hist = (double *)malloc(sizeof(double) * 3 * 20000);
+        rbc_relax_result r;
+        rbc_measures me;
+        char msg[256];
+        int nh = 0, runs, rc, k;
+        c.history_every = 50;
+        rc = rbc_relax(&c, x, y, &r, hist, 20000, &nh, msg, sizeof msg);
+        CHECK(rc == RBC_SUCCESS, "s* = %.2f: %s", s_star, msg);
+        if (rc != RBC_SUCCESS) {
+            free(hist);
+            continue;
+        }
+        rbc_polygon_measures(76, x, y, &me);
+        runs = concave_runs(76, x, y);
+        sprintf(line + strlen(line), " %.2f:%s", s_star, runs == 2 ? "B" : runs == 0 ? "C" : "?");
+        if (runs == 2) last_biconcave = a;
+        /* biconcave = curvature changes sign in two dimples; convex = never */
+        if (s_star <= 0.751) transition_ok &= runs == 2;
+        if (s_star >= 0.849) transition_ok &= runs == 0;
+        CHECK(fabs(me.area / c.membrane.area_rest - 1) <= 1e-3, "s* = %.2f: area %.3g of s_e", s_star,
+              me.area / c.membrane.area_rest);
+        CHECK(fabs(me.perimeter / (2 * RBC__PI * r0) - 1) <= 1e-2, "s* = %.2f: perimeter %.4g of 2 pi r0", s_star,
+              me.perimeter / (2 * RBC__PI * r0));
+        /* the mechanical energy, sampled every quarter damping time after the
+           ramp (the start-up), never increases; the elastic energy ends on a
+           plateau (last quarter of the run within 1e-6) */
+        {
+            const double ramp = c.mass / c.damping, tq = 0.25 * ramp;
+            double next = ramp, prev = -1, worst = -1, elast_last = hist[3 * (nh - 1) + 1], plateau = 0;
+            for (k = 0; k < nh; ++k) {
+                if (hist[3 * k] >= next) {
+                    const double Em = hist[3 * k + 1] + hist[3 * k + 2];
+                    if (prev > 0) worst = fmax(worst, (Em - prev) / prev);
+                    prev = Em;
+                    next += tq;
+                }
+                if (hist[3 * k] > 0.75 * r.time) plateau = fmax(plateau, fabs(hist[3 * k + 1] / elast_last - 1));
+            }
+            CHECK(worst <= 0, "s* = %.2f: mechanical energy rose by %.3g", s_star, worst);
+            CHECK(plateau <= 1e-6, "s* = %.2f: elastic energy not on a plateau (%.3g)", s_star, plateau);
+            if (a == 1 || a == 8)
+                NOTE("s* = %.2f: %ld steps (t = %.2f s), area/s_e - 1 = %.1e, P/(2 pi r0) - 1 = %.4f, reduced area %.4f, "
+                     "E = %.4e J/m (stretch %.2e, bend %.2e, area %.1e), E_mech rises at most %.1e",
+                     s_star, r.steps, r.time, me.area / c.membrane.area_rest - 1, me.perimeter / (2 * RBC__PI * r0) - 1,
+                     me.reduced_area, r.energy.total, r.energy.stretch, r.energy.bend, r.energy.area, worst);
+        }
+        free(hist);
+    }
+    NOTE("shapes (B biconcave, C convex):%s", line);
+    NOTE("last biconcave s* = %.2f (paper: s* <= 0.8 biconcave, > 0.8 ellipse)", 0.5 + 0.05 * last_biconcave);
+    CHECK(transition_ok, "transition not between 0.75 and 0.85");
+    CHECK(last_biconcave == 6, "the change from biconcave to convex is not at 0.80/0.85 (last biconcave %d)", last_biconcave);
+    {
+        /* k_l = k_b/10: at s* = 0.9 the cell stays a circle (the springs
+           shrink instead of the shape deforming), unlike k_l = k_b */
+        rbc_relax_config c = rbc_relax_config_init(0.9);
+        double x[76], y[76];
+        rbc_measures me;
+        char msg[256];
+        c.membrane.kl = c.membrane.kb / 10;
+        CHECK(rbc_relax(&c, x, y, NULL, NULL, 0, NULL, msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+        rbc_polygon_measures(76, x, y, &me);
+        NOTE("k_l = k_b/10, s* = 0.90: reduced area %.4f, perimeter %.4f of 2 pi r0", me.reduced_area,
+             me.perimeter / (2 * RBC__PI * r0));
+        CHECK(me.reduced_area > 0.995, "k_l = k_b/10 is not circular: reduced area %.4f", me.reduced_area);
+    }
+}
+
+/* a rest shape placed in a sim, long axis along x (or y), centre (cx, cy) */
+static int place_rest_shape(rbc_sim *s, double s_star, double k, double cx, double cy, int along_y)
+{
+    rbc_relax_config rc = rbc_relax_config_init(s_star);
+    double x[76], y[76], px[76], py[76];
+    rbc_measures me;
+    char msg[256];
+    int i, r;
+    rc.membrane = rbc_membrane_init(76, 2.8e-6, k, s_star);
+    if (rbc_relax(&rc, x, y, NULL, NULL, 0, NULL, msg, sizeof msg) != RBC_SUCCESS) return -1;
+    rbc_polygon_measures(76, x, y, &me);
+    for (i = 0; i < 76; ++i) {
+        /* rotate the long axis onto x (or y) */
+        const double a = (along_y ? 90.0 - me.angle_deg : -me.angle_deg) * RBC__PI / 180.0;
+        px[i] = cx + cos(a) * x[i] - sin(a) * y[i];
+        py[i] = cy + sin(a) * x[i] + cos(a) * y[i];
+    }
+    r = rbc_sim_add_cell(s, &rc.membrane, px, py, NULL);
+    return r == RBC_SUCCESS ? 0 : -1;
+}
+
+/* E2: a rest shape in a 20 x 20 um box of still plasma, paper grid, 2 ms:
+   nodes drift less than h/10 and the energy changes by less than 1 %. */
+static void test_rest_in_plasma(void)
+{
+    int a;
+    for (a = 0; a < 2; ++a) {
+        const double s_star = a ? 0.9 : 0.55;
+        rbc_sim_config c = rbc_sim_config_init(); /* 20 x 20 um, h = 0.125 um, dt = 1 us */
+        rbc_sim *s = NULL;
+        char msg[512];
+        const double *x = NULL, *y = NULL;
+        double x0[76], y0[76], drift = 0, e0, de = 0;
+        rbc_cell_state st;
+        int n = 0, step, i;
+        memset(&st, 0, sizeof st);
+        CHECK(rbc_sim_create(&c, NULL, &s, msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+        if (!s) return;
+        CHECK(place_rest_shape(s, s_star, 3e-10, 10e-6, 10e-6, 0) == 0, "place");
+        rbc_sim_cell_nodes(s, 0, &x, &y, &n);
+        memcpy(x0, x, sizeof x0);
+        memcpy(y0, y, sizeof y0);
+        rbc_sim_cell_state(s, 0, &st);
+        e0 = st.energy.total;
+        for (step = 0; step < 2000; ++step) {
+            if (rbc_sim_step(s) != RBC_SUCCESS) {
+                CHECK(0, "step %d: %s", step, rbc_sim_message(s));
+                break;
+            }
+            rbc_sim_cell_state(s, 0, &st);
+            de = fmax(de, fabs(st.energy.total / e0 - 1));
+        }
+        for (i = 0; i < n; ++i) drift = fmax(drift, hypot(x[i] - x0[i], y[i] - y0[i]));
+        NOTE("E2 s* = %.2f, 2 ms: max node drift %.2e m = %.4f h, max |E/E0 - 1| = %.2e", s_star, drift,
+             drift / 0.125e-6, de);
+        CHECK(drift < 0.1 * 0.125e-6, "drift %.3g m >= h/10", drift);
+        CHECK(de < 0.01, "energy changed by %.3g", de);
+        rbc_sim_destroy(s);
+    }
+}
+
+/* E3 (short; the full run is in make validate): a cell at the centre of a
+   20 x 20 um Couette box at 500 1/s, k = 3e-10 J/m, paper grid: area within
+   0.1 % and perimeter within 0.5 % of the initial values at every step. */
+static void test_shear_conservation_short(void)
+{
+    int a;
+    for (a = 0; a < 2; ++a) {
+        const double s_star = a ? 0.9 : 0.55;
+        rbc_sim_config c = rbc_sim_config_init();
+        rbc_sim *s = NULL;
+        char msg[512];
+        rbc_cell_state st;
+        double A0, P0, da = 0, dp = 0, ang0;
+        int step;
+        memset(&st, 0, sizeof st);
+        c.fluid.wall_speed_bottom = 5e-3; /* 500 1/s over 20 um */
+        c.fluid.wall_speed_top = -5e-3;
+        CHECK(rbc_sim_create(&c, NULL, &s, msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+        if (!s) return;
+        CHECK(place_rest_shape(s, s_star, 3e-10, 10e-6, 10e-6, 0) == 0, "place");
+        rbc_sim_cell_state(s, 0, &st);
+        A0 = st.measures.area;
+        P0 = st.measures.perimeter;
+        ang0 = st.measures.angle_deg;
+        for (step = 0; step < 1500; ++step) {
+            if (rbc_sim_step(s) != RBC_SUCCESS) {
+                CHECK(0, "step %d: %s", step, rbc_sim_message(s));
+                break;
+            }
+            rbc_sim_cell_state(s, 0, &st);
+            da = fmax(da, fabs(st.measures.area / A0 - 1));
+            dp = fmax(dp, fabs(st.measures.perimeter / P0 - 1));
+        }
+        NOTE("E3 short, s* = %.2f, 1.5 ms at 500 1/s: max |dA/A| = %.2e, max |dP/P| = %.2e, angle %.1f -> %.1f deg, "
+             "marker %.1f deg",
+             s_star, da, dp, ang0, st.measures.angle_deg, st.marker_deg);
+        CHECK(da <= 1e-3, "area drift %.3g", da);
+        CHECK(dp <= 5e-3, "perimeter drift %.3g", dp);
+        rbc_sim_destroy(s);
+    }
+}
+
+/* Periodicity: a cell straddling x = 0 evolves as the same cell at x = L/2
+   (shifted by a whole number of coarse cells), and two copies L apart in a
+   2L box evolve as one cell in an L box: the solution is L-periodic. */
+static void test_cell_periodicity(void)
+{
+    const double h = 0.25e-6;
+    rbc_sim_config c = rbc_sim_config_init();
+    rbc_sim *a = NULL, *b = NULL, *d = NULL;
+    char msg[512];
+    const double *xa = NULL, *ya = NULL, *xb = NULL, *yb = NULL, *xd = NULL, *yd = NULL;
+    double e1 = 0, e2 = 0;
+    int n = 0, i, step;
+    c.fluid.nx = c.fluid.ny = 80; /* 20 x 20 um at h = 0.25 um */
+    c.fluid.wall_speed_bottom = 5e-3;
+    c.fluid.wall_speed_top = -5e-3;
+    CHECK(rbc_sim_create(&c, NULL, &a, msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+    CHECK(rbc_sim_create(&c, NULL, &b, msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+    c.fluid.nx = 160;
+    c.fluid.length = 40e-6;
+    CHECK(rbc_sim_create(&c, NULL, &d, msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+    if (!a || !b || !d) return;
+    CHECK(place_rest_shape(a, 0.55, 3e-10, 0.0, 9e-6, 0) == 0, "place a");    /* across the edge */
+    CHECK(place_rest_shape(b, 0.55, 3e-10, 10e-6, 9e-6, 0) == 0, "place b");  /* in the middle   */
+    CHECK(place_rest_shape(d, 0.55, 3e-10, 10e-6, 9e-6, 0) == 0, "place d1"); /* two copies, 2L  */
+    CHECK(place_rest_shape(d, 0.55, 3e-10, 30e-6, 9e-6, 0) == 0, "place d2");
+    for (step = 0; step < 200; ++step) {
+        CHECK(rbc_sim_step(a) == RBC_SUCCESS, "%s", rbc_sim_message(a));
+        CHECK(rbc_sim_step(b) == RBC_SUCCESS, "%s", rbc_sim_message(b));
+        CHECK(rbc_sim_step(d) == RBC_SUCCESS, "%s", rbc_sim_message(d));
+    }
+    rbc_sim_cell_nodes(a, 0, &xa, &ya, &n);
+    rbc_sim_cell_nodes(b, 0, &xb, &yb, &n);
+    for (i = 0; i < n; ++i) e1 = fmax(e1, hypot(xa[i] + 10e-6 - xb[i], ya[i] - yb[i]));
+    rbc_sim_cell_nodes(d, 0, &xd, &yd, &n);
+    for (i = 0; i < n; ++i) e2 = fmax(e2, hypot(xd[i] - xb[i], yd[i] - yb[i]));
+    rbc_sim_cell_nodes(d, 1, &xd, &yd, &n);
+    for (i = 0; i < n; ++i) e2 = fmax(e2, hypot(xd[i] - 20e-6 - xb[i], yd[i] - yb[i]));
+    NOTE("across the edge vs shifted: %.2e h; two cells in 2L vs one in L: %.2e h (200 steps)", e1 / h, e2 / h);
+    CHECK(e1 <= 1e-8 * h, "straddling cell differs by %.3g h", e1 / h);
+    CHECK(e2 <= 1e-8 * h, "two-cell box differs by %.3g h", e2 / h);
+    rbc_sim_destroy(a);
+    rbc_sim_destroy(b);
+    rbc_sim_destroy(d);
+}
+
+#define CELL_TESTS                                                                             \
+    {"membrane: forces are -dE/dr, no net force or torque", test_membrane_forces_fd},          \
+    {"membrane: folds and crossings are errors", test_membrane_errors},                      \
+    {"ib: partition of unity, adjoint spread/interpolate", test_ib_kernel},                  \
+    {"E1: rest shapes, biconcave to convex near s* = 0.8", test_rest_shapes},               \
+    {"E2: rest shape stays in still plasma (2 ms)", test_rest_in_plasma},                   \
+    {"E3 short: area 0.1 %, perimeter 0.5 % in shear", test_shear_conservation_short},      \
+    {"cells: periodic edge and two-cell box are exact", test_cell_periodicity},
