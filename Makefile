@@ -17,7 +17,7 @@ B       := build
 # the benchmark is built for this machine: vectorized for its CPU
 BENCH_CFLAGS ?= -O3 -march=native
 
-.PHONY: all test test-openblas demo bench deps compile-check cc-lines clean
+.PHONY: all test test-openblas validate demo bench deps compile-check cc-lines clean
 
 all: $(B)/run_tests $(B)/fluid_channel $(B)/rbc_bench
 
@@ -72,6 +72,13 @@ test-openblas: | $(B)
 test: compile-check cc-lines test-openblas $(B)/run_tests
 	@$(B)/run_tests
 
+# long validations (not timed tests): E3 in full, ~1.5 min
+$(B)/validate: tests/validate.c tests/test.h rbc_ib.h | deps $(B)
+	$(CC) -std=c99 $(BENCH_CFLAGS) $(WARN) -o $@ tests/validate.c $(LIBS)
+
+validate: $(B)/validate
+	@$(B)/validate
+
 demo: $(B)/fluid_channel
 	$(B)/fluid_channel
 
@@ -82,6 +89,7 @@ bench: $(B)/rbc_bench
 	  elif [ $$n -ge 320 ]; then $(B)/rbc_bench fluid $$n 100 1; \
 	  else $(B)/rbc_bench fluid $$n 200 1; fi; \
 	done
+	@for c in 1 4 16; do $(B)/rbc_bench step 160 $$c 300; done
 
 clean:
 	rm -rf $(B) out

@@ -2574,8 +2574,10 @@ static void rbc__ib_zero_patch(rbc_fluid *f, int i0, int j0)
 typedef struct rbc__cell {
     rbc_membrane m;
     double *x, *y, *fx, *fy; /* nodes and their forces                  */
-    int *pi, *pj;            /* kernel patch of the last spread per node */
-    int spread;              /* patches valid                            */
+    rbc__ibw *w;             /* kernel weights at the current positions: those
+                                of the last spread, reused by the next
+                                interpolation (the nodes have not moved) */
+    int spread;              /* w valid                                  */
     rbc_cell_state state;
     double marker_prev; /* last polar angle of node 0, rad */
 } rbc__cell;
@@ -2637,7 +2639,7 @@ RBC_IB_DEF int rbc_sim_create(const rbc_sim_config *cfg, const rbc_allocator *al
 static void rbc__cell_free(const rbc__mem *mem, rbc__cell *c)
 {
     rbc__free(mem, c->x);
-    rbc__free(mem, c->pi);
+    rbc__free(mem, c->w);
 }
 
 RBC_IB_DEF void rbc_sim_destroy(rbc_sim *s)
@@ -2705,15 +2707,14 @@ RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *s, const rbc_membrane *m, const double 
     memset(c, 0, sizeof *c);
     c->m = *m;
     c->x = rbc__alloc_doubles(&s->mem, 4 * (size_t)n);
-    c->pi = (int *)rbc__alloc(&s->mem, sizeof(int) * 2 * (size_t)n);
-    if (!c->x || !c->pi) {
+    c->w = (rbc__ibw *)rbc__alloc(&s->mem, sizeof(rbc__ibw) * (size_t)n);
+    if (!c->x || !c->w) {
         rbc__cell_free(&s->mem, c);
         return RBC_ERROR_OUT_OF_MEMORY;
     }
     c->y = c->x + n;
     c->fx = c->x + 2 * n;
     c->fy = c->x + 3 * n;
-    c->pj = c->pi + n;
     memcpy(c->x, x, sizeof(double) * (size_t)n);
     memcpy(c->y, y, sizeof(double) * (size_t)n);
     rbc__membrane_terms(&c->m, c->x, c->y, NULL, NULL, &c->state.energy,
@@ -2744,10 +2745,9 @@ RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
     for (ci = 0; ci < s->ncell; ++ci) {
         rbc__cell *c = &s->cells[ci];
         for (i = 0; i < c->m.nodes; ++i) {
-            rbc__ibw w;
             double U, V;
-            rbc__ib_weights(f, c->x[i], c->y[i], &w);
-            rbc__ib_interp(f, &w, &U, &V);
+            if (!c->spread) rbc__ib_weights(f, c->x[i], c->y[i], &c->w[i]);
+            rbc__ib_interp(f, &c->w[i], &U, &V);
             c->fx[i] = c->x[i] + dt * U; /* new positions, kept here until all are valid */
             c->fy[i] = c->y[i] + dt * V;
             if (!(c->fy[i] > 0 && c->fy[i] < H) || !rbc__isfinite(c->fx[i])) {
@@ -2780,16 +2780,13 @@ RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
     for (ci = 0; ci < s->ncell; ++ci) {
         rbc__cell *c = &s->cells[ci];
         if (c->spread)
-            for (i = 0; i < c->m.nodes; ++i) rbc__ib_zero_patch(f, c->pi[i], c->pj[i]);
+            for (i = 0; i < c->m.nodes; ++i) rbc__ib_zero_patch(f, c->w[i].i0, c->w[i].j0);
     }
     for (ci = 0; ci < s->ncell; ++ci) {
         rbc__cell *c = &s->cells[ci];
         for (i = 0; i < c->m.nodes; ++i) {
-            rbc__ibw w;
-            rbc__ib_weights(f, c->x[i], c->y[i], &w);
-            rbc__ib_spread(f, &w, c->fx[i], c->fy[i]);
-            c->pi[i] = w.i0;
-            c->pj[i] = w.j0;
+            rbc__ib_weights(f, c->x[i], c->y[i], &c->w[i]);
+            rbc__ib_spread(f, &c->w[i], c->fx[i], c->fy[i]);
         }
         c->spread = 1;
     }

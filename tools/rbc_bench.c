@@ -2,12 +2,19 @@
 
    Build:  make bench   (or: cc -O2 -I. tools/rbc_bench.c -o rbc_bench -llapack -lblas -lm)
    Usage:  rbc_bench fluid N [steps] [ref]
+           rbc_bench step N CELLS [steps]
        N      cells per side of the paper's 20 x 20 um box (h = 20 um / N)
        steps  fluid steps timed (median reported), default 200
        ref    1: also time the banded reference solver (same run), 0: skip
    Output:
        bench fluid_step n=N ms=<median ms per step> ref_ms=<reference or skipped>
              setup_ms=<create + factorization> mem_mb=<peak library allocation>
+
+       bench step n=N cells=C ms=<median ms per full step> fluid_ms=<same run, no cell>
+             overhead_pct=<(ms - fluid_ms)/fluid_ms>
+   The cells are the s* = 0.55 rest shape (N = 76): 1 or 4 cells of
+   r0 = 2.8 um, k = 3e-10 J/m; 16 cells scaled to r0 = 1.4 um (node spacing
+   ~ h) with k = 5e-11 J/m to fit a 4 x 4 lattice. The cost is per node.
 
    The flow is the paper's Couette set-up (walls at +-5 mm/s, dt = 1 us), so
    every sub-step does real work. mem_mb is the peak of the bytes the fast
@@ -86,6 +93,47 @@ static rbc_fluid_config box(int n, rbc_solver solver)
     return c;
 }
 
+static int bench_cells(int n, int ncell, int steps)
+{
+    rbc_relax_config rc = rbc_relax_config_init(0.55);
+    double x[76], y[76], px[76], py[76], ms[2];
+    char msg[512];
+    int pass;
+    if (rbc_relax(&rc, x, y, NULL, NULL, 0, NULL, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
+    for (pass = 0; pass < 2; ++pass) {
+        rbc_sim_config c = rbc_sim_config_init();
+        rbc_sim *s;
+        double *t = (double *)malloc(sizeof(double) * (size_t)steps);
+        const int nc = pass ? ncell : 0, side = ncell > 4 ? 4 : 2;
+        const double r0 = ncell > 4 ? 1.4e-6 : 2.8e-6, scale = r0 / 2.8e-6;
+        const double kmod = ncell > 4 ? 5e-11 : 3e-10;
+        int k, i, st;
+        c.fluid = box(n, RBC_SOLVER_FFT);
+        if (rbc_sim_create(&c, NULL, &s, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
+        for (k = 0; k < nc; ++k) {
+            const double cx = ncell == 1 ? 10e-6 : (k % side + 0.5) * 20e-6 / side;
+            const double cy = ncell == 1 ? 10e-6 : (k / side + 0.5) * 20e-6 / side;
+            rbc_membrane m = rbc_membrane_init(76, r0, kmod, 0.55);
+            for (i = 0; i < 76; ++i) px[i] = cx + scale * x[i], py[i] = cy + scale * y[i];
+            if (rbc_sim_add_cell(s, &m, px, py, NULL) != RBC_SUCCESS) return fprintf(stderr, "%s\n", rbc_sim_message(s)), 1;
+        }
+        for (st = 0; st < 3; ++st)
+            if (rbc_sim_step(s) != RBC_SUCCESS) return fprintf(stderr, "%s\n", rbc_sim_message(s)), 1;
+        for (st = 0; st < steps; ++st) {
+            const double t0 = now_ms();
+            if (rbc_sim_step(s) != RBC_SUCCESS) return fprintf(stderr, "%s\n", rbc_sim_message(s)), 1;
+            t[st] = now_ms() - t0;
+        }
+        qsort(t, (size_t)steps, sizeof(double), cmp_double);
+        ms[pass] = t[steps / 2];
+        free(t);
+        rbc_sim_destroy(s);
+    }
+    printf("bench step n=%d cells=%d ms=%.4f fluid_ms=%.4f overhead_pct=%.1f\n", n, ncell, ms[1], ms[0],
+           100.0 * (ms[1] - ms[0]) / ms[0]);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     int n, steps = 200, ref = 1;
@@ -95,8 +143,10 @@ int main(int argc, char **argv)
     rbc_allocator a;
     char msg[512], refbuf[64];
     double t0, setup, ms, ref_ms = 0;
+    if (argc >= 4 && strcmp(argv[1], "step") == 0)
+        return bench_cells(atoi(argv[2]), atoi(argv[3]), argc > 4 ? atoi(argv[4]) : 300);
     if (argc < 3 || strcmp(argv[1], "fluid") != 0) {
-        fprintf(stderr, "usage: %s fluid N [steps] [ref]\n", argv[0]);
+        fprintf(stderr, "usage: %s fluid N [steps] [ref] | step N CELLS [steps]\n", argv[0]);
         return 2;
     }
     n = atoi(argv[2]);
