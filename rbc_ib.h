@@ -69,6 +69,31 @@
        rbc_fluid_kinetic_energy(fl)         (rho/2) sum_i m_i |u_i|^2, J/m
        rbc_fluid_nx/_ny/_h/_time/_steps(fl), rbc_fluid_stats_get(fl)
        rbc_fluid_message(fl)                what went wrong in the last call
+     membrane and cells
+       rbc_membrane_init(N, r0, k, s_star)  paper parameters (k_s = 1e4 k)
+       rbc_membrane_forces(m, x, y, fx, fy, &e)    F = -dE/dr and the energies
+       rbc_polygon_measures(n, x, y, &m)    area, perimeter, centroid, angle
+       rbc_polygon_check(n, x, y)           simple, counter-clockwise?
+       rbc_polygon_place(n, x, y, cx, cy, deg, ox, oy)   move/rotate a shape
+       rbc_relax_config_init(s_star), rbc_relax(&c, x, y, &res, hist, ...)
+                                            rest shape by area reduction
+       rbc_sim_config_init(), rbc_sim_create(&c, alloc, &sim, msg, n),
+       rbc_sim_destroy(sim), rbc_sim_add_cell(sim, &m, x, y, &index),
+       rbc_sim_step(sim), rbc_sim_fluid(sim) (wall speeds, body force),
+       rbc_sim_cell_count/_nodes/_state(sim, ...), rbc_sim_time, rbc_sim_message
+
+   Usage: a cell in shear flow
+   ---------------------------
+       rbc_relax_config rc = rbc_relax_config_init(0.55);  // biconcave
+       double x[76], y[76], px[76], py[76];
+       rbc_relax(&rc, x, y, NULL, NULL, 0, NULL, msg, sizeof msg);
+       rbc_polygon_place(76, x, y, 10e-6, 10e-6, 0.0, px, py);
+       rbc_sim_config sc = rbc_sim_config_init();
+       sc.fluid.wall_speed_bottom = 5e-3; sc.fluid.wall_speed_top = -5e-3;
+       rbc_sim *sim;
+       rbc_sim_create(&sc, NULL, &sim, msg, sizeof msg);
+       rbc_sim_add_cell(sim, &rc.membrane, px, py, NULL);
+       for (n = 0; n < 20000; ++n) rbc_sim_step(sim);   // check the result
 
    Ownership: rbc_fluid_create allocates the object with the given allocator
    (or RBC_MALLOC); rbc_fluid_destroy frees everything it allocated. Pointers
@@ -265,6 +290,11 @@ RBC_IB_DEF int rbc_polygon_measures(int n, const double *x, const double *y, rbc
 /* RBC_SUCCESS, or RBC_ERROR_MEMBRANE_SELF_INTERSECTING (two springs cross, or
    the area is not positive) */
 RBC_IB_DEF int rbc_polygon_check(int n, const double *x, const double *y);
+/* (ox, oy) = the shape (x, y) moved so that its centroid is at (cx, cy) and
+   its long axis at angle_deg to the x axis (e.g. a rest shape from
+   rbc_relax, ready for rbc_sim_add_cell). ox may not alias x. */
+RBC_IB_DEF int rbc_polygon_place(int n, const double *x, const double *y, double cx, double cy, double angle_deg,
+                                 double *ox, double *oy);
 
 /* ---- rest shapes by area reduction (paper 3.1, eq. 19-21) ----------------
    m r'' + gamma r' = F from the circle, central differences, until the
@@ -2248,6 +2278,26 @@ RBC_IB_DEF int rbc_polygon_measures(int n, const double *x, const double *y, rbc
     o->cx = Cx + xm;
     o->cy = Cy + ym;
     o->angle_deg = ang;
+    return RBC_SUCCESS;
+}
+
+RBC_IB_DEF int rbc_polygon_place(int n, const double *x, const double *y, double cx, double cy, double angle_deg,
+                                 double *ox, double *oy)
+{
+    rbc_measures m;
+    double a, c, s;
+    int i, rc = rbc_polygon_measures(n, x, y, &m);
+    if (rc != RBC_SUCCESS) return rc;
+    if (!ox || !oy || !rbc__isfinite(cx) || !rbc__isfinite(cy) || !rbc__isfinite(angle_deg))
+        return RBC_ERROR_INVALID_ARGUMENT;
+    a = (angle_deg - m.angle_deg) * RBC__PI / 180.0;
+    c = cos(a);
+    s = sin(a);
+    for (i = 0; i < n; ++i) {
+        const double dx = x[i] - m.cx, dy = y[i] - m.cy;
+        ox[i] = cx + c * dx - s * dy;
+        oy[i] = cy + s * dx + c * dy;
+    }
     return RBC_SUCCESS;
 }
 

@@ -249,18 +249,13 @@ static int place_rest_shape(rbc_sim *s, double s_star, double k, double cx, doub
     double x[76], y[76], px[76], py[76];
     rbc_measures me;
     char msg[256];
-    int i, r;
     rc.membrane = rbc_membrane_init(76, 2.8e-6, k, s_star);
     if (rbc_relax(&rc, x, y, NULL, NULL, 0, NULL, msg, sizeof msg) != RBC_SUCCESS) return -1;
-    rbc_polygon_measures(76, x, y, &me);
-    for (i = 0; i < 76; ++i) {
-        /* rotate the long axis onto x (or y) */
-        const double a = (along_y ? 90.0 - me.angle_deg : -me.angle_deg) * RBC__PI / 180.0;
-        px[i] = cx + cos(a) * x[i] - sin(a) * y[i];
-        py[i] = cy + sin(a) * x[i] + cos(a) * y[i];
-    }
-    r = rbc_sim_add_cell(s, &rc.membrane, px, py, NULL);
-    return r == RBC_SUCCESS ? 0 : -1;
+    if (rbc_polygon_place(76, x, y, cx, cy, along_y ? 90.0 : 0.0, px, py) != RBC_SUCCESS) return -1;
+    rbc_polygon_measures(76, px, py, &me);
+    CHECK(fabs(me.cx - cx) < 1e-15 && fabs(me.cy - cy) < 1e-15, "placed centroid (%g, %g)", me.cx, me.cy);
+    CHECK(fabs(me.angle_deg - (along_y ? 90.0 : 0.0)) < 1e-9, "placed angle %.12g", me.angle_deg);
+    return rbc_sim_add_cell(s, &rc.membrane, px, py, NULL) == RBC_SUCCESS ? 0 : -1;
 }
 
 /* E2: a rest shape in a 20 x 20 um box of still plasma, paper grid, 2 ms:

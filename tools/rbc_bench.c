@@ -100,11 +100,12 @@ static int bench_cells(int n, int ncell, int steps)
     char msg[512];
     int pass;
     if (rbc_relax(&rc, x, y, NULL, NULL, 0, NULL, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
-    for (pass = 0; pass < 2; ++pass) {
+    ms[0] = ms[1] = 1e300;
+    for (pass = 0; pass < 6; ++pass) { /* alternate without/with cells: best median of 3 each */
         rbc_sim_config c = rbc_sim_config_init();
         rbc_sim *s;
         double *t = (double *)malloc(sizeof(double) * (size_t)steps);
-        const int nc = pass ? ncell : 0, side = ncell > 4 ? 4 : 2;
+        const int nc = (pass & 1) ? ncell : 0, side = ncell > 4 ? 4 : 2;
         const double r0 = ncell > 4 ? 1.4e-6 : 2.8e-6, scale = r0 / 2.8e-6;
         const double kmod = ncell > 4 ? 5e-11 : 3e-10;
         int k, i, st;
@@ -125,7 +126,7 @@ static int bench_cells(int n, int ncell, int steps)
             t[st] = now_ms() - t0;
         }
         qsort(t, (size_t)steps, sizeof(double), cmp_double);
-        ms[pass] = t[steps / 2];
+        if (t[steps / 2] < ms[pass & 1]) ms[pass & 1] = t[steps / 2];
         free(t);
         rbc_sim_destroy(s);
     }
