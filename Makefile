@@ -12,7 +12,7 @@ CXX     ?= c++
 CFLAGS  ?= -O2 -g
 WARN    := -Wall -Wextra -pedantic
 LAPACK_LIBS ?= -llapack -lblas
-LIBS    := $(LAPACK_LIBS) -lm
+LIBS    := $(LAPACK_LIBS) -lz -lm
 B       := build
 # the benchmark is built for this machine: vectorized for its CPU
 BENCH_CFLAGS ?= -O3 -march=native
@@ -27,10 +27,13 @@ $(B):
 # Say which package is missing instead of failing with a linker message.
 deps: | $(B)
 	@printf 'int dpttrf_(void); int main(void){ return dpttrf_ == 0; }\n' > $(B)/deps.c
-	@$(CC) $(B)/deps.c -o $(B)/deps $(LIBS) 2>/dev/null || { \
+	@$(CC) $(B)/deps.c -o $(B)/deps $(LAPACK_LIBS) -lm 2>/dev/null || { \
 	  echo "error: cannot link LAPACK with LAPACK_LIBS='$(LAPACK_LIBS)'."; \
 	  echo "  Debian/Ubuntu: apt-get install liblapack-dev   (or libopenblas-dev and make LAPACK_LIBS=-lopenblas)"; \
 	  exit 1; }
+	@printf '#include <zlib.h>\nint main(void){ return crc32(0, 0, 0) != 0; }\n' > $(B)/depz.c
+	@$(CC) $(B)/depz.c -o $(B)/depz -lz 2>/dev/null || { \
+	  echo "error: cannot build with zlib. Debian/Ubuntu: apt-get install zlib1g-dev"; exit 1; }
 
 $(B)/run_tests: tests/run_tests.c tests/test.h tests/*.c rbc_ib.h | deps $(B)
 	$(CC) -std=c99 $(CFLAGS) $(WARN) -o $@ tests/run_tests.c $(LIBS)
@@ -63,7 +66,7 @@ OPENBLAS_DIR ?= $(firstword $(wildcard /usr/lib/x86_64-linux-gnu/openblas-pthrea
 test-openblas: | $(B)
 	@if [ -n "$(OPENBLAS_DIR)" ] && [ -e "$(OPENBLAS_DIR)/libopenblas.so" ]; then \
 	  $(CC) -std=c99 $(CFLAGS) $(WARN) -o $(B)/run_tests_openblas tests/run_tests.c \
-	    -L$(OPENBLAS_DIR) -Wl,-rpath,$(OPENBLAS_DIR) -lopenblas -lm && \
+	    -L$(OPENBLAS_DIR) -Wl,-rpath,$(OPENBLAS_DIR) -lopenblas -lz -lm && \
 	  $(B)/run_tests_openblas > $(B)/openblas.log 2>&1; rc=$$?; \
 	  echo "openblas: $$(tail -n 1 $(B)/openblas.log) (linked from $(OPENBLAS_DIR))"; \
 	  [ $$rc -eq 0 ] || { cat $(B)/openblas.log; exit 1; }; \

@@ -18,10 +18,10 @@
        #define RBC_IB_IMPLEMENTATION
        #include "rbc_ib.h"
 
-   and link LAPACK and a BLAS:
+   and link LAPACK, a BLAS and zlib:
 
-       cc -O2 my.c -llapack -lblas -lm          (reference LAPACK)
-       cc -O2 my.c -lopenblas -lm               (OpenBLAS)
+       cc -O2 my.c -llapack -lblas -lz -lm      (reference LAPACK)
+       cc -O2 my.c -lopenblas -lz -lm           (OpenBLAS)
 
    Other files include "rbc_ib.h" without the define and see the declarations.
 
@@ -148,6 +148,7 @@
 #define RBC_IB_VERSION_STRING "0.1.0"
 
 #include <stddef.h>
+#include <stdio.h>
 
 #ifndef RBC_IB_DEF
 #ifdef RBC_IB_STATIC
@@ -357,6 +358,35 @@ RBC_IB_DEF int rbc_sim_cell_state(const rbc_sim *sim, int cell, rbc_cell_state *
 RBC_IB_DEF double rbc_sim_time(const rbc_sim *sim);
 RBC_IB_DEF const char *rbc_sim_message(const rbc_sim *sim);
 
+/* ---- output files (SI units; every file is written to NAME.tmp and renamed,
+   so a failed write never leaves a half file under the final name) ---------- */
+/* 8-bit RGB, rows top to bottom, rgb[3*(y*width + x) + c] */
+RBC_IB_DEF int rbc_write_png(const char *path, int width, int height, const unsigned char *rgb, char *message,
+                             size_t message_size);
+/* the velocity field as a colour map of |u| with arrows, a colour bar, the
+   membranes and the walls; the picture keeps the domain's aspect ratio */
+RBC_IB_DEF int rbc_render_png(const rbc_sim *sim, const char *path, int width, int height, char *message,
+                              size_t message_size);
+/* velocity, pressure (P1 on T_2h, evaluated at the nodes) and vorticity on
+   the nodes, including the periodic copy at x = L: VTK ImageData (.vti),
+   zlib-compressed binary */
+RBC_IB_DEF int rbc_write_vti(const rbc_sim *sim, const char *path, char *message, size_t message_size);
+/* membranes as closed polylines with point data force (N/m) and velocity
+   (m/s): VTK PolyData (.vtp), zlib-compressed binary; each cell is shifted
+   by a whole period so that its centroid lies in [0, L) */
+RBC_IB_DEF int rbc_write_vtp(const rbc_sim *sim, const char *path, char *message, size_t message_size);
+/* legacy ASCII VTK: the grid (STRUCTURED_POINTS) and the membranes (POLYDATA) */
+RBC_IB_DEF int rbc_write_vtk_legacy(const rbc_sim *sim, const char *grid_path, const char *cells_path,
+                                    char *message, size_t message_size);
+/* a ParaView collection listing count files with their times */
+RBC_IB_DEF int rbc_write_pvd(const char *path, int count, const double *times, const char *const *files,
+                             char *message, size_t message_size);
+/* series.csv: header, then one row per cell per output time;
+   cells_final.csv: cell,node,x,y */
+RBC_IB_DEF const char *rbc_series_header(void);
+RBC_IB_DEF int rbc_series_rows(FILE *out, const rbc_sim *sim);
+RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *sim, const char *path, char *message, size_t message_size);
+
 #endif /* RBC_IB_H */
 
 /* ======================================================================== */
@@ -372,11 +402,13 @@ RBC_IB_DEF const char *rbc_sim_message(const rbc_sim *sim);
 #pragma clang diagnostic ignored "-Wpass-failed"
 #endif
 
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 
 #if defined(RBC_MALLOC) && defined(RBC_FREE)
 #elif !defined(RBC_MALLOC) && !defined(RBC_FREE)
@@ -2624,6 +2656,7 @@ static void rbc__ib_zero_patch(rbc_fluid *f, int i0, int j0)
 typedef struct rbc__cell {
     rbc_membrane m;
     double *x, *y, *fx, *fy; /* nodes and their forces                  */
+    double *ux, *uy;         /* node velocities (11) of the last step    */
     rbc__ibw *w;             /* kernel weights at the current positions: those
                                 of the last spread, reused by the next
                                 interpolation (the nodes have not moved) */
@@ -2756,7 +2789,7 @@ RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *s, const rbc_membrane *m, const double 
     c = &s->cells[s->ncell];
     memset(c, 0, sizeof *c);
     c->m = *m;
-    c->x = rbc__alloc_doubles(&s->mem, 4 * (size_t)n);
+    c->x = rbc__alloc_doubles(&s->mem, 6 * (size_t)n);
     c->w = (rbc__ibw *)rbc__alloc(&s->mem, sizeof(rbc__ibw) * (size_t)n);
     if (!c->x || !c->w) {
         rbc__cell_free(&s->mem, c);
@@ -2765,6 +2798,8 @@ RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *s, const rbc_membrane *m, const double 
     c->y = c->x + n;
     c->fx = c->x + 2 * n;
     c->fy = c->x + 3 * n;
+    c->ux = c->x + 4 * n;
+    c->uy = c->x + 5 * n;
     memcpy(c->x, x, sizeof(double) * (size_t)n);
     memcpy(c->y, y, sizeof(double) * (size_t)n);
     rbc__membrane_terms(&c->m, c->x, c->y, NULL, NULL, &c->state.energy,
@@ -2798,6 +2833,8 @@ RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
             double U, V;
             if (!c->spread) rbc__ib_weights(f, c->x[i], c->y[i], &c->w[i]);
             rbc__ib_interp(f, &c->w[i], &U, &V);
+            c->ux[i] = U;
+            c->uy[i] = V;
             c->fx[i] = c->x[i] + dt * U; /* new positions, kept here until all are valid */
             c->fy[i] = c->y[i] + dt * V;
             if (!(c->fy[i] > 0 && c->fy[i] < H) || !rbc__isfinite(c->fx[i])) {
@@ -2868,6 +2905,665 @@ RBC_IB_DEF int rbc_sim_cell_state(const rbc_sim *s, int cell, rbc_cell_state *ou
     if (!s || !out || cell < 0 || cell >= s->ncell) return RBC_ERROR_INVALID_ARGUMENT;
     *out = s->cells[cell].state;
     return RBC_SUCCESS;
+}
+
+/* >>io ---------------------------------------------------------------------
+   Files are written to "<path>.tmp" and renamed over <path> only when every
+   byte is out (fclose checked): a full disk or a read-only directory gives
+   an error naming the file and loses nothing already written. */
+typedef struct rbc__out {
+    FILE *fp;
+    char tmp[4096];
+    const char *path;
+    int failed;
+} rbc__out;
+
+static int rbc__out_open(rbc__out *o, const char *path, int binary, char *msg, size_t n)
+{
+    memset(o, 0, sizeof *o);
+    if (!path || !*path || strlen(path) + 5 > sizeof o->tmp) {
+        rbc__format(msg, n, "output path is empty or too long");
+        return RBC_ERROR_INVALID_ARGUMENT;
+    }
+    o->path = path;
+    sprintf(o->tmp, "%s.tmp", path);
+    o->fp = fopen(o->tmp, binary ? "wb" : "w");
+    if (!o->fp) {
+        rbc__format(msg, n, "cannot create '%s': %s", o->tmp, strerror(errno));
+        return RBC_ERROR_IO;
+    }
+    return RBC_SUCCESS;
+}
+
+static void rbc__out_write(rbc__out *o, const void *data, size_t size)
+{
+    if (!o->failed && size && fwrite(data, 1, size, o->fp) != size) o->failed = errno ? errno : EIO;
+}
+
+static void rbc__out_printf(rbc__out *o, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    if (!o->failed && vfprintf(o->fp, fmt, ap) < 0) o->failed = errno ? errno : EIO;
+    va_end(ap);
+}
+
+static int rbc__out_close(rbc__out *o, char *msg, size_t n)
+{
+    int err = o->failed;
+    if (fflush(o->fp) != 0 && !err) err = errno ? errno : EIO;
+    if (fclose(o->fp) != 0 && !err) err = errno ? errno : EIO;
+    if (err) {
+        remove(o->tmp);
+        rbc__format(msg, n, "writing '%s' failed: %s", o->tmp, strerror(err));
+        return RBC_ERROR_IO;
+    }
+    if (rename(o->tmp, o->path) != 0) {
+        rbc__format(msg, n, "cannot rename '%s' to '%s': %s", o->tmp, o->path, strerror(errno));
+        remove(o->tmp);
+        return RBC_ERROR_IO;
+    }
+    return RBC_SUCCESS;
+}
+
+/* >>io_png: signature, IHDR (8-bit RGB), one IDAT of the zlib stream of the
+   filtered rows (filter 0), IEND; chunk CRCs by zlib's crc32 */
+static void rbc__be32(unsigned char *p, unsigned long v)
+{
+    p[0] = (unsigned char)(v >> 24);
+    p[1] = (unsigned char)(v >> 16);
+    p[2] = (unsigned char)(v >> 8);
+    p[3] = (unsigned char)v;
+}
+
+static void rbc__png_chunk(rbc__out *o, const char *type, const unsigned char *data, unsigned long len)
+{
+    unsigned char b[8];
+    uLong crc = crc32(0L, Z_NULL, 0);
+    rbc__be32(b, len);
+    memcpy(b + 4, type, 4);
+    rbc__out_write(o, b, 8);
+    rbc__out_write(o, data, len);
+    crc = crc32(crc, (const Bytef *)type, 4);
+    if (len) crc = crc32(crc, data, (uInt)len);
+    rbc__be32(b, crc);
+    rbc__out_write(o, b, 4);
+}
+
+RBC_IB_DEF int rbc_write_png(const char *path, int width, int height, const unsigned char *rgb, char *msg, size_t n)
+{
+    static const unsigned char sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+    unsigned char ihdr[13];
+    unsigned char *raw, *z;
+    uLongf zlen;
+    size_t row = (size_t)3 * (size_t)width, rawlen;
+    int y, rc;
+    rbc__out o;
+    if (width < 1 || height < 1 || width > 1 << 15 || height > 1 << 15 || !rgb) {
+        rbc__format(msg, n, "rbc_write_png: size %d x %d must be in [1, 32768]", width, height);
+        return RBC_ERROR_INVALID_ARGUMENT;
+    }
+    rawlen = (row + 1) * (size_t)height;
+    raw = (unsigned char *)RBC_MALLOC(rawlen);
+    zlen = compressBound((uLong)rawlen);
+    z = (unsigned char *)RBC_MALLOC(zlen);
+    if (!raw || !z) {
+        RBC_FREE(raw);
+        RBC_FREE(z);
+        rbc__format(msg, n, "rbc_write_png: out of memory");
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    for (y = 0; y < height; ++y) {
+        raw[(row + 1) * (size_t)y] = 0;
+        memcpy(raw + (row + 1) * (size_t)y + 1, rgb + row * (size_t)y, row);
+    }
+    if (compress2(z, &zlen, raw, (uLong)rawlen, 6) != Z_OK) {
+        RBC_FREE(raw);
+        RBC_FREE(z);
+        rbc__format(msg, n, "rbc_write_png: zlib compress failed");
+        return RBC_ERROR_IO;
+    }
+    if ((rc = rbc__out_open(&o, path, 1, msg, n)) != RBC_SUCCESS) {
+        RBC_FREE(raw);
+        RBC_FREE(z);
+        return rc;
+    }
+    rbc__be32(ihdr, (unsigned long)width);
+    rbc__be32(ihdr + 4, (unsigned long)height);
+    ihdr[8] = 8;  /* bit depth */
+    ihdr[9] = 2;  /* RGB */
+    ihdr[10] = 0; /* deflate */
+    ihdr[11] = 0; /* filter method */
+    ihdr[12] = 0; /* no interlace */
+    rbc__out_write(&o, sig, 8);
+    rbc__png_chunk(&o, "IHDR", ihdr, 13);
+    rbc__png_chunk(&o, "IDAT", z, zlen);
+    rbc__png_chunk(&o, "IEND", NULL, 0);
+    RBC_FREE(raw);
+    RBC_FREE(z);
+    return rbc__out_close(&o, msg, n);
+}
+
+/* >>io_render --------------------------------------------------------------- */
+typedef struct rbc__img {
+    unsigned char *p;
+    int w, h;
+} rbc__img;
+
+static void rbc__px(rbc__img *im, int x, int y, const unsigned char *c)
+{
+    if (x < 0 || y < 0 || x >= im->w || y >= im->h) return;
+    memcpy(im->p + 3 * ((size_t)y * im->w + x), c, 3);
+}
+
+static void rbc__line(rbc__img *im, double x0, double y0, double x1, double y1, const unsigned char *c, int thick)
+{
+    const double len = sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0));
+    const int steps = (int)ceil(len * 2) + 1;
+    int k, a, b;
+    for (k = 0; k <= steps; ++k) {
+        const double t = (double)k / steps;
+        const int x = (int)floor(x0 + t * (x1 - x0) + 0.5), y = (int)floor(y0 + t * (y1 - y0) + 0.5);
+        for (a = -(thick / 2); a <= (thick - 1) / 2; ++a)
+            for (b = -(thick / 2); b <= (thick - 1) / 2; ++b) rbc__px(im, x + a, y + b, c);
+    }
+}
+
+/* viridis, 9 anchors, linear in between */
+static void rbc__cmap(double t, unsigned char *c)
+{
+    static const unsigned char v[9][3] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},
+                                          {44, 113, 142}, {33, 144, 141}, {39, 173, 129},
+                                          {92, 200, 99},  {170, 220, 50}, {253, 231, 37}};
+    double s;
+    int i, k;
+    if (!(t >= 0)) t = 0;
+    if (t > 1) t = 1;
+    s = t * 8;
+    i = (int)s;
+    if (i > 7) i = 7;
+    s -= i;
+    for (k = 0; k < 3; ++k) c[k] = (unsigned char)(v[i][k] + s * (v[i + 1][k] - v[i][k]) + 0.5);
+}
+
+/* 3x5 glyphs for the colour-bar labels: "0123456789.-e+m/s" */
+static void rbc__text(rbc__img *im, int x, int y, const char *str, int scale, const unsigned char *c)
+{
+    static const char *chars = "0123456789.-e+m/s ";
+    static const unsigned short g[18] = {0x7B6F, 0x2C97, 0x73E7, 0x73CF, 0x5BC9, 0x79CF, 0x79EF, 0x7249, 0x7BEF,
+                                         0x7BCF, 0x0002, 0x01C0, 0x0BE6, 0x05D0, 0x03FD, 0x12A4, 0x0F9E, 0x0000};
+    for (; *str; ++str, x += 4 * scale) {
+        const char *p = strchr(chars, *str);
+        int r, q, a, b;
+        if (!p) continue;
+        for (r = 0; r < 5; ++r)
+            for (q = 0; q < 3; ++q)
+                if (g[p - chars] >> (14 - 3 * r - q) & 1)
+                    for (a = 0; a < scale; ++a)
+                        for (b = 0; b < scale; ++b) rbc__px(im, x + q * scale + b, y + r * scale + a, c);
+    }
+}
+
+/* P1 value of a nodal field at (x, y) (x periodic) */
+static double rbc__p1_at(const rbc_fluid *f, const double *u, double x, double y)
+{
+    const double L = f->cfg.length, h = f->h;
+    double xs, ys, xi, eta;
+    int i, j, ip;
+    x = fmod(x, L);
+    if (x < 0) x += L;
+    xs = x / h;
+    ys = y / h;
+    i = (int)xs;
+    j = (int)ys;
+    if (i >= f->nx) i = f->nx - 1;
+    if (j >= f->ny) j = f->ny - 1;
+    if (j < 0) j = 0;
+    xi = xs - i;
+    eta = ys - j;
+    ip = i + 1 == f->nx ? 0 : i + 1;
+    {
+        const double ua = u[j * f->nx + i], ub = u[j * f->nx + ip], uc = u[(j + 1) * f->nx + i],
+                     ud = u[(j + 1) * f->nx + ip];
+        return xi >= eta ? ua + xi * (ub - ua) + eta * (ud - ub) : ua + xi * (ud - uc) + eta * (uc - ua);
+    }
+}
+
+RBC_IB_DEF int rbc_render_png(const rbc_sim *s, const char *path, int width, int height, char *msg, size_t n)
+{
+    static const unsigned char white[3] = {255, 255, 255}, black[3] = {0, 0, 0}, wall[3] = {90, 90, 90};
+    static const unsigned char red[3] = {230, 40, 40}, bg[3] = {255, 255, 255};
+    const rbc_fluid *f;
+    rbc__img im;
+    double L, H, scale, umax = 0, ox, oy;
+    int pw, ph, x, y, k, ci, rc, bar = 70;
+    char label[32];
+    if (!s || width < 120 || height < 60) {
+        rbc__format(msg, n, "rbc_render_png: %d x %d pixels is too small (at least 120 x 60)", width, height);
+        return RBC_ERROR_INVALID_ARGUMENT;
+    }
+    f = s->fluid;
+    L = f->cfg.length;
+    H = f->cfg.height;
+    scale = fmin((width - bar - 10) / L, (height - 10) / H); /* pixels per metre */
+    pw = (int)(L * scale);
+    ph = (int)(H * scale);
+    ox = 5;
+    oy = (height - ph) / 2;
+    im.w = width;
+    im.h = height;
+    im.p = (unsigned char *)RBC_MALLOC((size_t)3 * width * height);
+    if (!im.p) {
+        rbc__format(msg, n, "rbc_render_png: out of memory");
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    for (k = 0; k < width * height; ++k) memcpy(im.p + 3 * k, bg, 3);
+    for (k = 0; k < f->nnode; ++k) umax = fmax(umax, hypot(f->u[k], f->v[k]));
+    if (!(umax > 0)) umax = 1e-30;
+    for (y = 0; y < ph; ++y)
+        for (x = 0; x < pw; ++x) {
+            const double X = (x + 0.5) / scale, Y = H - (y + 0.5) / scale; /* image rows go down */
+            unsigned char c[3];
+            rbc__cmap(hypot(rbc__p1_at(f, f->u, X, Y), rbc__p1_at(f, f->v, X, Y)) / umax, c);
+            rbc__px(&im, (int)ox + x, (int)oy + y, c);
+        }
+    { /* arrows on a lattice of ~ 1/16 of the width */
+        const double sp = fmax(12.0, pw / 16.0);
+        double ax, ay;
+        for (ay = sp / 2; ay < ph; ay += sp)
+            for (ax = sp / 2; ax < pw; ax += sp) {
+                const double X = ax / scale, Y = H - ay / scale;
+                const double U = rbc__p1_at(f, f->u, X, Y), V = rbc__p1_at(f, f->v, X, Y);
+                const double len = 0.9 * sp * hypot(U, V) / umax;
+                double dx, dy, ex, ey;
+                if (len < 2) continue;
+                dx = U / hypot(U, V);
+                dy = -V / hypot(U, V);
+                ex = ox + ax + len * dx;
+                ey = oy + ay + len * dy;
+                rbc__line(&im, ox + ax, oy + ay, ex, ey, white, 1);
+                rbc__line(&im, ex, ey, ex - 4 * dx + 3 * dy, ey - 4 * dy - 3 * dx, white, 1);
+                rbc__line(&im, ex, ey, ex - 4 * dx - 3 * dy, ey - 4 * dy + 3 * dx, white, 1);
+            }
+    }
+    for (ci = 0; ci < s->ncell; ++ci) { /* membranes, periodic copies too */
+        const rbc__cell *c = &s->cells[ci];
+        int shift;
+        for (shift = -1; shift <= 1; ++shift)
+            for (k = 0; k < c->m.nodes; ++k) {
+                const int q = k + 1 == c->m.nodes ? 0 : k + 1;
+                const double x0 = ox + (c->x[k] + shift * L) * scale, y0 = oy + (H - c->y[k]) * scale;
+                const double x1 = ox + (c->x[q] + shift * L) * scale, y1 = oy + (H - c->y[q]) * scale;
+                if (fmax(x0, x1) < ox || fmin(x0, x1) > ox + pw) continue;
+                rbc__line(&im, x0, y0, x1, y1, red, 2);
+            }
+    }
+    /* clip what the periodic copies drew outside the domain, walls on top */
+    for (y = 0; y < height; ++y)
+        for (x = 0; x < (int)ox; ++x) rbc__px(&im, x, y, bg);
+    for (y = 0; y < height; ++y)
+        for (x = (int)ox + pw; x < width - bar + 5; ++x) rbc__px(&im, x, y, bg);
+    for (x = (int)ox; x < (int)ox + pw; ++x)
+        for (k = 0; k < 3; ++k) {
+            rbc__px(&im, x, (int)oy - 1 - k, wall);
+            rbc__px(&im, x, (int)oy + ph + k, wall);
+        }
+    { /* colour bar: |u| from 0 (bottom) to umax (top), in m/s */
+        const int bx = width - bar + 10, by0 = (int)oy, bh = ph;
+        for (y = 0; y < bh; ++y) {
+            unsigned char c[3];
+            rbc__cmap(1.0 - (double)y / (bh - 1), c);
+            for (x = 0; x < 12; ++x) rbc__px(&im, bx + x, by0 + y, c);
+        }
+        sprintf(label, "%.1e", umax);
+        rbc__text(&im, bx + 15, by0, label, 1, black);
+        rbc__text(&im, bx + 15, by0 + bh - 5, "0", 1, black);
+        rbc__text(&im, bx + 15, by0 + bh / 2, "m/s", 1, black);
+    }
+    rc = rbc_write_png(path, width, height, im.p, msg, n);
+    RBC_FREE(im.p);
+    return rc;
+}
+
+/* >>io_vtk: XML with appended raw data; each array is one zlib block, after
+   the header (UInt64): 1, uncompressed size, uncompressed size, compressed size */
+typedef struct rbc__vtkarr {
+    const char *name;
+    int ncomp;
+    const double *data; /* ncomp * count values */
+    size_t count;
+    unsigned char *z; /* compressed */
+    uLongf zlen;
+} rbc__vtkarr;
+
+static int rbc__vtk_compress(rbc__vtkarr *a)
+{
+    const uLong len = (uLong)(sizeof(double) * a->ncomp * a->count);
+    a->zlen = compressBound(len);
+    a->z = (unsigned char *)RBC_MALLOC(a->zlen);
+    if (!a->z) return RBC_ERROR_OUT_OF_MEMORY;
+    if (compress2(a->z, &a->zlen, (const Bytef *)a->data, len, 6) != Z_OK) return RBC_ERROR_IO;
+    return RBC_SUCCESS;
+}
+
+static int rbc__little_endian(void)
+{
+    const unsigned int one = 1;
+    return *(const unsigned char *)&one == 1;
+}
+
+/* writes <DataArray .../> lines for arrays[0..n) with running offsets */
+static void rbc__vtk_arrays(rbc__out *o, rbc__vtkarr *a, int n, unsigned long long *offset)
+{
+    int k;
+    for (k = 0; k < n; ++k) {
+        rbc__out_printf(o, "      <DataArray type=\"Float64\" Name=\"%s\" NumberOfComponents=\"%d\" format=\"appended\" offset=\"%llu\"/>\n",
+                        a[k].name, a[k].ncomp, *offset);
+        *offset += 4 * sizeof(unsigned long long) + a[k].zlen;
+    }
+}
+
+static void rbc__vtk_appended(rbc__out *o, rbc__vtkarr *a, int n)
+{
+    int k;
+    rbc__out_printf(o, "  <AppendedData encoding=\"raw\">\n_");
+    for (k = 0; k < n; ++k) {
+        unsigned long long hdr[4];
+        hdr[0] = 1;
+        hdr[1] = hdr[2] = (unsigned long long)(sizeof(double) * a[k].ncomp * a[k].count);
+        hdr[3] = (unsigned long long)a[k].zlen;
+        rbc__out_write(o, hdr, sizeof hdr);
+        rbc__out_write(o, a[k].z, a[k].zlen);
+    }
+    rbc__out_printf(o, "\n  </AppendedData>\n</VTKFile>\n");
+}
+
+/* nodal fields on the (nx+1) x (ny+1) grid with the periodic copy */
+static int rbc__grid_fields(const rbc_fluid *f, double **vel, double **pre, double **vor)
+{
+    const int nx = f->nx, ny = f->ny, W = nx + 1;
+    const size_t np = (size_t)W * (ny + 1);
+    double *V = (double *)RBC_MALLOC(sizeof(double) * 3 * np), *P = (double *)RBC_MALLOC(sizeof(double) * np);
+    double *O = (double *)RBC_MALLOC(sizeof(double) * np), *cnt;
+    int i, j;
+    if (!V || !P || !O) {
+        RBC_FREE(V);
+        RBC_FREE(P);
+        RBC_FREE(O);
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    cnt = (double *)RBC_MALLOC(sizeof(double) * np);
+    if (!cnt) {
+        RBC_FREE(V);
+        RBC_FREE(P);
+        RBC_FREE(O);
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    memset(O, 0, sizeof(double) * np);
+    memset(cnt, 0, sizeof(double) * np);
+    for (j = 0; j <= ny; ++j)
+        for (i = 0; i <= nx; ++i) {
+            const size_t k = (size_t)j * nx + (i == nx ? 0 : i), o = (size_t)j * W + i;
+            /* pressure: P1 on the coarse triangle containing the node */
+            int I = i / 2, J = j / 2;
+            double xi = 0.5 * (i - 2 * I), eta = 0.5 * (j - 2 * J), pA, pB, pC, pD;
+            if (J >= f->ncy - 1) J = f->ncy - 2, eta = 1.0;
+            if (I >= f->ncx) I -= f->ncx;
+            pA = f->p[J * f->ncx + I];
+            pB = f->p[J * f->ncx + (I + 1) % f->ncx];
+            pC = f->p[(J + 1) * f->ncx + I];
+            pD = f->p[(J + 1) * f->ncx + (I + 1) % f->ncx];
+            P[o] = xi >= eta ? pA + xi * (pB - pA) + eta * (pD - pB) : pA + xi * (pD - pC) + eta * (pC - pA);
+            V[3 * o] = f->u[k];
+            V[3 * o + 1] = f->v[k];
+            V[3 * o + 2] = 0;
+        }
+    /* vorticity dv/dx - du/dy per triangle, averaged at the nodes */
+    for (j = 0; j < ny; ++j)
+        for (i = 0; i < nx; ++i) {
+            const int ip = i + 1 == nx ? 0 : i + 1;
+            const size_t a = (size_t)j * nx + i, b = (size_t)j * nx + ip, c = a + nx, d = b + nx;
+            const double wL = ((f->v[b] - f->v[a]) - (f->u[d] - f->u[b])) / f->h;
+            const double wU = ((f->v[d] - f->v[c]) - (f->u[c] - f->u[a])) / f->h;
+            const size_t A = (size_t)j * W + i, B = A + 1, C = A + W, D = C + 1;
+            O[A] += wL + wU, cnt[A] += 2;
+            O[B] += wL, cnt[B] += 1;
+            O[D] += wL + wU, cnt[D] += 2;
+            O[C] += wU, cnt[C] += 1;
+        }
+    for (j = 0; j <= ny; ++j) { /* fold the periodic copy column */
+        const size_t a = (size_t)j * W, b = a + nx;
+        O[a] += O[b], cnt[a] += cnt[b];
+        O[b] = O[a], cnt[b] = cnt[a];
+    }
+    for (i = 0; i < (int)np; ++i) O[i] /= cnt[i];
+    RBC_FREE(cnt);
+    *vel = V;
+    *pre = P;
+    *vor = O;
+    return RBC_SUCCESS;
+}
+
+RBC_IB_DEF int rbc_write_vti(const rbc_sim *s, const char *path, char *msg, size_t n)
+{
+    const rbc_fluid *f;
+    rbc__vtkarr a[3];
+    double *V = NULL, *P = NULL, *O = NULL;
+    unsigned long long off = 0;
+    rbc__out o;
+    int rc, k;
+    if (!s) return RBC_ERROR_INVALID_ARGUMENT;
+    f = s->fluid;
+    if ((rc = rbc__grid_fields(f, &V, &P, &O)) != RBC_SUCCESS) {
+        rbc__format(msg, n, "rbc_write_vti: out of memory");
+        return rc;
+    }
+    memset(a, 0, sizeof a);
+    a[0].name = "velocity", a[0].ncomp = 3, a[0].data = V;
+    a[1].name = "pressure", a[1].ncomp = 1, a[1].data = P;
+    a[2].name = "vorticity", a[2].ncomp = 1, a[2].data = O;
+    for (k = 0; k < 3; ++k) a[k].count = (size_t)(f->nx + 1) * (f->ny + 1);
+    for (k = 0; k < 3 && rc == RBC_SUCCESS; ++k) rc = rbc__vtk_compress(&a[k]);
+    if (rc == RBC_SUCCESS) rc = rbc__out_open(&o, path, 1, msg, n);
+    if (rc == RBC_SUCCESS) {
+        rbc__out_printf(&o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"%s\" header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\">\n",
+                        rbc__little_endian() ? "LittleEndian" : "BigEndian");
+        rbc__out_printf(&o, "  <ImageData WholeExtent=\"0 %d 0 %d 0 0\" Origin=\"0 0 0\" Spacing=\"%.17g %.17g %.17g\">\n",
+                        f->nx, f->ny, f->h, f->h, f->h);
+        rbc__out_printf(&o, "    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">%.17g</DataArray>\n    </FieldData>\n",
+                        f->t);
+        rbc__out_printf(&o, "    <Piece Extent=\"0 %d 0 %d 0 0\">\n     <PointData Vectors=\"velocity\" Scalars=\"pressure\">\n", f->nx, f->ny);
+        rbc__vtk_arrays(&o, a, 3, &off);
+        rbc__out_printf(&o, "     </PointData>\n    </Piece>\n  </ImageData>\n");
+        rbc__vtk_appended(&o, a, 3);
+        rc = rbc__out_close(&o, msg, n);
+    } else if (rc != RBC_ERROR_IO) {
+        rbc__format(msg, n, "rbc_write_vti: compression failed");
+    }
+    for (k = 0; k < 3; ++k) RBC_FREE(a[k].z);
+    RBC_FREE(V);
+    RBC_FREE(P);
+    RBC_FREE(O);
+    return rc;
+}
+
+RBC_IB_DEF int rbc_write_vtp(const rbc_sim *s, const char *path, char *msg, size_t n)
+{
+    rbc__vtkarr a[3];
+    double *buf;
+    size_t np = 0, q = 0;
+    unsigned long long off = 0;
+    int ci, k, rc = RBC_SUCCESS;
+    rbc__out o;
+    if (!s) return RBC_ERROR_INVALID_ARGUMENT;
+    for (ci = 0; ci < s->ncell; ++ci) np += (size_t)s->cells[ci].m.nodes;
+    buf = (double *)RBC_MALLOC(sizeof(double) * 9 * (np ? np : 1));
+    if (!buf) {
+        rbc__format(msg, n, "rbc_write_vtp: out of memory");
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    for (ci = 0; ci < s->ncell; ++ci) {
+        const rbc__cell *c = &s->cells[ci];
+        const double L = s->fluid->cfg.length;
+        const double shift = -L * floor(c->state.measures.cx / L); /* centroid into [0, L) */
+        for (k = 0; k < c->m.nodes; ++k, ++q) {
+            buf[3 * q] = c->x[k] + shift;
+            buf[3 * q + 1] = c->y[k];
+            buf[3 * q + 2] = 0;
+            buf[3 * np + 3 * q] = c->fx[k];
+            buf[3 * np + 3 * q + 1] = c->fy[k];
+            buf[3 * np + 3 * q + 2] = 0;
+            buf[6 * np + 3 * q] = c->ux[k];
+            buf[6 * np + 3 * q + 1] = c->uy[k];
+            buf[6 * np + 3 * q + 2] = 0;
+        }
+    }
+    memset(a, 0, sizeof a);
+    a[0].name = "Points", a[0].ncomp = 3, a[0].data = buf, a[0].count = np;
+    a[1].name = "force", a[1].ncomp = 3, a[1].data = buf + 3 * np, a[1].count = np;
+    a[2].name = "velocity", a[2].ncomp = 3, a[2].data = buf + 6 * np, a[2].count = np;
+    for (k = 0; k < 3 && rc == RBC_SUCCESS; ++k) rc = rbc__vtk_compress(&a[k]);
+    if (rc == RBC_SUCCESS) rc = rbc__out_open(&o, path, 1, msg, n);
+    if (rc == RBC_SUCCESS) {
+        size_t base = 0, nc = 0;
+        rbc__out_printf(&o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"%s\" header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\">\n",
+                        rbc__little_endian() ? "LittleEndian" : "BigEndian");
+        rbc__out_printf(&o, "  <PolyData>\n    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">%.17g</DataArray>\n    </FieldData>\n",
+                        s->fluid->t);
+        rbc__out_printf(&o, "    <Piece NumberOfPoints=\"%lu\" NumberOfVerts=\"0\" NumberOfLines=\"%d\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n",
+                        (unsigned long)np, s->ncell);
+        rbc__out_printf(&o, "     <Points>\n");
+        rbc__vtk_arrays(&o, a, 1, &off);
+        rbc__out_printf(&o, "     </Points>\n     <PointData Vectors=\"velocity\">\n");
+        rbc__vtk_arrays(&o, a + 1, 2, &off);
+        rbc__out_printf(&o, "     </PointData>\n     <Lines>\n      <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
+        /* closed polylines: each cell's nodes and its first node again */
+        for (ci = 0; ci < s->ncell; ++ci) {
+            const int m = s->cells[ci].m.nodes;
+            for (k = 0; k <= m; ++k) rbc__out_printf(&o, "%lu%c", (unsigned long)(base + (size_t)(k % m)), k == m ? '\n' : ' ');
+            base += (size_t)m;
+        }
+        rbc__out_printf(&o, "      </DataArray>\n      <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
+        for (ci = 0; ci < s->ncell; ++ci) {
+            nc += (size_t)s->cells[ci].m.nodes + 1;
+            rbc__out_printf(&o, "%lu ", (unsigned long)nc);
+        }
+        rbc__out_printf(&o, "\n      </DataArray>\n     </Lines>\n    </Piece>\n  </PolyData>\n");
+        rbc__vtk_appended(&o, a, 3);
+        rc = rbc__out_close(&o, msg, n);
+    } else if (rc != RBC_ERROR_IO) {
+        rbc__format(msg, n, "rbc_write_vtp: compression failed");
+    }
+    for (k = 0; k < 3; ++k) RBC_FREE(a[k].z);
+    RBC_FREE(buf);
+    return rc;
+}
+
+RBC_IB_DEF int rbc_write_vtk_legacy(const rbc_sim *s, const char *grid_path, const char *cells_path, char *msg,
+                                    size_t n)
+{
+    rbc__out o;
+    int rc = RBC_SUCCESS, ci, k;
+    if (!s) return RBC_ERROR_INVALID_ARGUMENT;
+    if (grid_path) {
+        const rbc_fluid *f = s->fluid;
+        const size_t np = (size_t)(f->nx + 1) * (f->ny + 1);
+        double *V, *P, *O;
+        size_t q;
+        if ((rc = rbc__grid_fields(f, &V, &P, &O)) != RBC_SUCCESS) {
+            rbc__format(msg, n, "rbc_write_vtk_legacy: out of memory");
+            return rc;
+        }
+        rc = rbc__out_open(&o, grid_path, 0, msg, n);
+        if (rc == RBC_SUCCESS) {
+            rbc__out_printf(&o, "# vtk DataFile Version 3.0\nrbc_ib.h fluid t = %.17g s\nASCII\nDATASET STRUCTURED_POINTS\n", f->t);
+            rbc__out_printf(&o, "DIMENSIONS %d %d 1\nORIGIN 0 0 0\nSPACING %.17g %.17g %.17g\nPOINT_DATA %lu\n", f->nx + 1,
+                            f->ny + 1, f->h, f->h, f->h, (unsigned long)np);
+            rbc__out_printf(&o, "VECTORS velocity double\n");
+            for (q = 0; q < np; ++q) rbc__out_printf(&o, "%.17g %.17g 0\n", V[3 * q], V[3 * q + 1]);
+            rbc__out_printf(&o, "SCALARS pressure double 1\nLOOKUP_TABLE default\n");
+            for (q = 0; q < np; ++q) rbc__out_printf(&o, "%.17g\n", P[q]);
+            rbc__out_printf(&o, "SCALARS vorticity double 1\nLOOKUP_TABLE default\n");
+            for (q = 0; q < np; ++q) rbc__out_printf(&o, "%.17g\n", O[q]);
+            rc = rbc__out_close(&o, msg, n);
+        }
+        RBC_FREE(V);
+        RBC_FREE(P);
+        RBC_FREE(O);
+        if (rc != RBC_SUCCESS) return rc;
+    }
+    if (cells_path) {
+        size_t np = 0, base = 0;
+        for (ci = 0; ci < s->ncell; ++ci) np += (size_t)s->cells[ci].m.nodes;
+        if ((rc = rbc__out_open(&o, cells_path, 0, msg, n)) != RBC_SUCCESS) return rc;
+        rbc__out_printf(&o, "# vtk DataFile Version 3.0\nrbc_ib.h membranes t = %.17g s\nASCII\nDATASET POLYDATA\nPOINTS %lu double\n",
+                        s->fluid->t, (unsigned long)np);
+        for (ci = 0; ci < s->ncell; ++ci)
+            for (k = 0; k < s->cells[ci].m.nodes; ++k)
+                rbc__out_printf(&o, "%.17g %.17g 0\n", s->cells[ci].x[k], s->cells[ci].y[k]);
+        rbc__out_printf(&o, "LINES %d %lu\n", s->ncell, (unsigned long)(np + 2 * (size_t)s->ncell));
+        for (ci = 0; ci < s->ncell; ++ci) {
+            const int m = s->cells[ci].m.nodes;
+            rbc__out_printf(&o, "%d", m + 1);
+            for (k = 0; k <= m; ++k) rbc__out_printf(&o, " %lu", (unsigned long)(base + (size_t)(k % m)));
+            rbc__out_printf(&o, "\n");
+            base += (size_t)m;
+        }
+        rbc__out_printf(&o, "POINT_DATA %lu\nVECTORS force double\n", (unsigned long)np);
+        for (ci = 0; ci < s->ncell; ++ci)
+            for (k = 0; k < s->cells[ci].m.nodes; ++k)
+                rbc__out_printf(&o, "%.17g %.17g 0\n", s->cells[ci].fx[k], s->cells[ci].fy[k]);
+        rc = rbc__out_close(&o, msg, n);
+    }
+    return rc;
+}
+
+RBC_IB_DEF int rbc_write_pvd(const char *path, int count, const double *times, const char *const *files, char *msg,
+                             size_t n)
+{
+    rbc__out o;
+    int k, rc;
+    if (count < 0 || (count && (!times || !files))) return RBC_ERROR_INVALID_ARGUMENT;
+    if ((rc = rbc__out_open(&o, path, 0, msg, n)) != RBC_SUCCESS) return rc;
+    rbc__out_printf(&o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"%s\">\n  <Collection>\n",
+                    rbc__little_endian() ? "LittleEndian" : "BigEndian");
+    for (k = 0; k < count; ++k)
+        rbc__out_printf(&o, "    <DataSet timestep=\"%.17g\" group=\"\" part=\"0\" file=\"%s\"/>\n", times[k], files[k]);
+    rbc__out_printf(&o, "  </Collection>\n</VTKFile>\n");
+    return rbc__out_close(&o, msg, n);
+}
+
+RBC_IB_DEF const char *rbc_series_header(void)
+{
+    return "t,cell,cx,cy,area,perimeter,e_stretch,e_bend,e_area,angle_deg,marker_deg,reduced_area,e_total\n";
+}
+
+RBC_IB_DEF int rbc_series_rows(FILE *out, const rbc_sim *s)
+{
+    int ci;
+    if (!out || !s) return RBC_ERROR_INVALID_ARGUMENT;
+    for (ci = 0; ci < s->ncell; ++ci) {
+        const rbc_cell_state *st = &s->cells[ci].state;
+        if (fprintf(out, "%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s->fluid->t, ci,
+                    st->measures.cx, st->measures.cy, st->measures.area, st->measures.perimeter, st->energy.stretch,
+                    st->energy.bend, st->energy.area, st->measures.angle_deg, st->marker_deg, st->measures.reduced_area,
+                    st->energy.total) < 0)
+            return RBC_ERROR_IO;
+    }
+    return fflush(out) == 0 ? RBC_SUCCESS : RBC_ERROR_IO;
+}
+
+RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg, size_t n)
+{
+    rbc__out o;
+    int ci, k, rc;
+    if (!s) return RBC_ERROR_INVALID_ARGUMENT;
+    if ((rc = rbc__out_open(&o, path, 0, msg, n)) != RBC_SUCCESS) return rc;
+    rbc__out_printf(&o, "cell,node,x,y\n");
+    for (ci = 0; ci < s->ncell; ++ci)
+        for (k = 0; k < s->cells[ci].m.nodes; ++k)
+            rbc__out_printf(&o, "%d,%d,%.17g,%.17g\n", ci, k, s->cells[ci].x[k], s->cells[ci].y[k]);
+    return rbc__out_close(&o, msg, n);
 }
 
 #if defined(__clang__)

@@ -2,7 +2,7 @@
    and Poiseuille flow in the paper's box, compared with the exact profiles.
 
    Build (from the repository top):
-       cc -O2 -I. examples/fluid_channel.c -o fluid_channel -llapack -lblas -lm
+       cc -O2 -I. examples/fluid_channel.c -o fluid_channel -llapack -lblas -lz -lm
    Run:
        ./fluid_channel
 

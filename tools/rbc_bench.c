@@ -1,6 +1,6 @@
 /* rbc_bench - timings of rbc_ib.h, one machine-readable line per measurement.
 
-   Build:  make bench   (or: cc -O2 -I. tools/rbc_bench.c -o rbc_bench -llapack -lblas -lm)
+   Build:  make bench   (or: cc -O2 -I. tools/rbc_bench.c -o rbc_bench -llapack -lblas -lz -lm)
    Usage:  rbc_bench fluid N [steps] [ref]
            rbc_bench step N CELLS [steps]
        N      cells per side of the paper's 20 x 20 um box (h = 20 um / N)
