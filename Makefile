@@ -17,9 +17,9 @@ B       := build
 # the benchmark is built for this machine: vectorized for its CPU
 BENCH_CFLAGS ?= -O3 -march=native
 
-.PHONY: all test test-openblas validate demo bench deps compile-check cc-lines clean
+.PHONY: all test test-openblas test-io test-run-keys validate demo bench deps compile-check cc-lines clean
 
-all: $(B)/run_tests $(B)/fluid_channel $(B)/rbc_bench
+all: $(B)/run_tests $(B)/fluid_channel $(B)/rbc_bench $(B)/rbc_run
 
 $(B):
 	@mkdir -p $(B)
@@ -40,6 +40,9 @@ $(B)/run_tests: tests/run_tests.c tests/test.h tests/*.c rbc_ib.h | deps $(B)
 
 $(B)/fluid_channel: examples/fluid_channel.c rbc_ib.h | deps $(B)
 	$(CC) $(CFLAGS) $(WARN) -I. -o $@ $< $(LIBS)
+
+$(B)/rbc_run: tools/rbc_run.c rbc_ib.h | deps $(B)
+	$(CC) -std=c99 $(BENCH_CFLAGS) $(WARN) -o $@ $< $(LIBS)
 
 $(B)/rbc_bench: tools/rbc_bench.c rbc_ib.h | deps $(B)
 	$(CC) -std=c99 $(BENCH_CFLAGS) $(WARN) -o $@ $< $(LIBS)
@@ -72,7 +75,19 @@ test-openblas: | $(B)
 	  [ $$rc -eq 0 ] || { cat $(B)/openblas.log; exit 1; }; \
 	else echo "openblas: not installed, skipped (apt-get install libopenblas-dev)"; fi
 
-test: compile-check cc-lines test-openblas $(B)/run_tests
+# files read back by the real VTK library (Debian python3-vtk9), PNG by libpng
+$(B)/io_fixture: tests/io_fixture.c rbc_ib.h | deps $(B)
+	$(CC) -std=c99 $(CFLAGS) $(WARN) -o $@ $< $(LIBS)
+
+test-io: $(B)/io_fixture
+	@rm -rf $(B)/io && mkdir -p $(B)/io && $(B)/io_fixture $(B)/io
+	@if [ -x /usr/bin/python3 ]; then /usr/bin/python3 tests/check_vtk.py $(B)/io; \
+	 else echo "vtk-check: /usr/bin/python3 not found, skipped"; fi
+
+test-run-keys: $(B)/rbc_run
+	@bash tests/run_keys.sh $(B)/rbc_run
+
+test: compile-check cc-lines test-openblas test-io test-run-keys $(B)/run_tests
 	@$(B)/run_tests
 
 # long validations (not timed tests): E3 in full, ~1.5 min
@@ -82,8 +97,12 @@ $(B)/validate: tests/validate.c tests/test.h rbc_ib.h | deps $(B)
 validate: $(B)/validate
 	@$(B)/validate
 
-demo: $(B)/fluid_channel
-	$(B)/fluid_channel
+# a biconcave cell tank-treading at 500 1/s, about a minute
+demo: $(B)/rbc_run
+	$(B)/rbc_run case=shear t_end=0.06 every=2000 out=out/demo
+	@if command -v gnuplot >/dev/null; then bash tools/plot_series.sh out/demo; fi
+	@echo "demo: open out/demo/final.png and frame_*.png (pictures), out/demo/fluid.pvd and cells.pvd (ParaView),"
+	@echo "      out/demo/series.csv (angle, tank-treading marker, area, perimeter, energies against time)"
 
 BENCH_SIZES ?= 80 160 320 640
 bench: $(B)/rbc_bench

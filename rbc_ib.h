@@ -3089,9 +3089,9 @@ static void rbc__cmap(double t, unsigned char *c)
 /* 3x5 glyphs for the colour-bar labels: "0123456789.-e+m/s" */
 static void rbc__text(rbc__img *im, int x, int y, const char *str, int scale, const unsigned char *c)
 {
-    static const char *chars = "0123456789.-e+m/s ";
+    static const char *chars = "0123456789.-e+m/s "; /* e drawn as E */
     static const unsigned short g[18] = {0x7B6F, 0x2C97, 0x73E7, 0x73CF, 0x5BC9, 0x79CF, 0x79EF, 0x7249, 0x7BEF,
-                                         0x7BCF, 0x0002, 0x01C0, 0x0BE6, 0x05D0, 0x03FD, 0x12A4, 0x0F9E, 0x0000};
+                                         0x7BCF, 0x0002, 0x01C0, 0x79A7, 0x05D0, 0x0BED, 0x12A4, 0x388E, 0x0000};
     for (; *str; ++str, x += 4 * scale) {
         const char *p = strchr(chars, *str);
         int r, q, a, b;
@@ -3136,7 +3136,7 @@ RBC_IB_DEF int rbc_render_png(const rbc_sim *s, const char *path, int width, int
     const rbc_fluid *f;
     rbc__img im;
     double L, H, scale, umax = 0, ox, oy;
-    int pw, ph, x, y, k, ci, rc, bar = 70;
+    int pw, ph, x, y, k, ci, rc, bar = 90;
     char label[32];
     if (!s || width < 120 || height < 60) {
         rbc__format(msg, n, "rbc_render_png: %d x %d pixels is too small (at least 120 x 60)", width, height);
@@ -3216,9 +3216,9 @@ RBC_IB_DEF int rbc_render_png(const rbc_sim *s, const char *path, int width, int
             for (x = 0; x < 12; ++x) rbc__px(&im, bx + x, by0 + y, c);
         }
         sprintf(label, "%.1e", umax);
-        rbc__text(&im, bx + 15, by0, label, 1, black);
-        rbc__text(&im, bx + 15, by0 + bh - 5, "0", 1, black);
-        rbc__text(&im, bx + 15, by0 + bh / 2, "m/s", 1, black);
+        rbc__text(&im, bx + 15, by0, label, 2, black);
+        rbc__text(&im, bx + 15, by0 + bh - 10, "0", 2, black);
+        rbc__text(&im, bx + 15, by0 + bh / 2, "m/s", 2, black);
     }
     rc = rbc_write_png(path, width, height, im.p, msg, n);
     RBC_FREE(im.p);

@@ -11,11 +11,13 @@ int test_failures = 0;
 #include "test_fft.c"
 #include "test_fluid.c"
 #include "test_cell.c"
+#include "test_io.c"
 
 static const test_case all_tests[] = {
     FFT_TESTS
     FLUID_TESTS
     CELL_TESTS
+    IO_TESTS
 };
 
 int main(int argc, char **argv)

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# rbc_run: every key of --help is accepted with its default value; bad input
+# is rejected before any work with a message naming the key (or file line).
+set -u
+run=${1:-build/rbc_run}
+pass=0; fail=0
+ok()  { pass=$((pass+1)); }
+bad() { fail=$((fail+1)); echo "run-keys: FAIL $*"; }
+# "  key  unit  default VALUE  help": the key and the word after "default"
+while read -r key value; do
+    [ "$key" = check ] && continue
+    if out=$($run check=1 "$key=$value" 2>&1); then ok; else bad "default $key=$value refused: $out"; fi
+done < <($run --help | awk '$1 != "rbc_run" { for (i = 2; i < NF; ++i) if ($i == "default") { print $1, $(i+1); break } }')
+expect_fail() { # expect_fail WORD ARGS...: non-zero exit and WORD in the message
+    local word=$1; shift
+    if out=$($run check=1 "$@" 2>&1); then bad "accepted: $*"; 
+    elif ! grep -q -- "$word" <<<"$out"; then bad "message for '$*' does not name $word: $out"; else ok; fi
+}
+expect_fail bogus bogus=1
+expect_fail t_end t_end=abc
+expect_fail t_end t_end=1e-3x
+expect_fail width width=-1e-6
+expect_fail height height=0
+expect_fail s_star s_star=1.5
+expect_fail s_star s_star=0
+expect_fail grid grid=8.5
+expect_fail y0 y0=1e-6
+expect_fail nodes nodes=2
+expect_fail case case=stokes
+expect_fail width width=20.1e-6      # not a whole, even number of cells
+tmp=$(mktemp); printf 'case=shear\n# a comment\nt_end = 1e-3\n\nkl=abc\n' > "$tmp"
+expect_fail "$tmp:5" "config=$tmp"
+printf 'case=shear\nnot a pair\n' > "$tmp"
+expect_fail "$tmp:2" "config=$tmp"
+rm -f "$tmp"
+echo "run-keys: $pass passed, $fail failed"
+[ $fail -eq 0 ]

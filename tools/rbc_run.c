@@ -1,0 +1,520 @@
+/* rbc_run - run any experiment of the paper from key=value arguments.
+
+   Build:  make   (or: cc -O3 -march=native -I. tools/rbc_run.c -o rbc_run -llapack -lblas -lz -lm)
+   Usage:  rbc_run case=shear t_end=0.02 out=out/shear ...
+           rbc_run config=my.cfg shear_rate=750        (a file of key=value lines)
+           rbc_run --help                              (every key, unit, default)
+
+   Each case defaults to the paper's set-up (SPEC.md section 4):
+     relax       E1: rest shape by area reduction (no fluid)
+     rest        E2: a rest shape in a 20 x 20 um box of still plasma
+     shear       E3: a cell at the centre of a 20 x 20 um Couette box, 500 1/s
+     poiseuille  E4: cells in a 20 x 10 um channel driven by -dp/dx (Re 0.17),
+                 long axis across the channel, flow stopped at t_stop
+     migrate     E5: a cell 5 um above the bottom wall, 20 x 20 um, 750 1/s
+   Moduli are in J/m per unit depth: the paper's "N m" values times 100
+   (SPEC.md section 3). Files (SI units) go to out/: series.csv (written as
+   the run goes, as series.csv.part until the end), cells_final.csv, VTK
+   (fluid_*.vti, cells_*.vtp, fluid.pvd, cells.pvd, final_*.vtk ASCII) and
+   PNG pictures. A bad key, value or range is reported with the key (and
+   the file line) before any work. Exit status 0 on success. */
+#define _POSIX_C_SOURCE 200809L
+#define RBC_IB_IMPLEMENTATION
+#include "../rbc_ib.h"
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+typedef struct params {
+    char casename[32], out[1024];
+    double t_end, dt, width, height, shear_rate, mu, rho, s_star, kl, kb, ks, radius, y0, dpdx, re, t_stop;
+    int grid, nodes, cells, every, vtk, png, png_width, check;
+} params;
+
+typedef struct key {
+    const char *name, *unit, *help;
+    int kind; /* 0 double, 1 int, 2 string */
+    size_t off;
+    double lo, hi; /* allowed range (inclusive unless lo_open) */
+    int lo_open;
+} key;
+
+#define KD(n, u, lo, hi, open, h) {#n, u, h, 0, offsetof(params, n), lo, hi, open}
+#define KI(n, u, lo, hi, h) {#n, u, h, 1, offsetof(params, n), lo, hi, 0}
+static const key keys[] = {
+    {"case", "", "relax | rest | shear | poiseuille | migrate (E1..E5)", 2, offsetof(params, casename), 0, 0, 0},
+    {"out", "", "output directory (created if missing)", 2, offsetof(params, out), 0, 0, 0},
+    KD(t_end, "s", 0, 100, 1, "simulated time"),
+    KD(dt, "s", 0, 1e-3, 1, "time step"),
+    KI(grid, "1/(10 um)", 8, 4000, "grid points per 10 um (h = 10 um / grid)"),
+    KD(width, "m", 0, 1e-2, 1, "channel length L (periodic)"),
+    KD(height, "m", 0, 1e-2, 1, "channel height H (wall to wall)"),
+    KD(shear_rate, "1/s", -1e6, 1e6, 0, "Couette shear rate: walls at -+ shear_rate H/2"),
+    KD(mu, "Pa s", 0, 1e3, 1, "plasma viscosity"),
+    KD(rho, "kg/m^3", 0, 1e5, 1, "plasma density"),
+    KD(s_star, "", 0, 1, 1, "reduced area s_e/s_0 of the rest shape, (0, 1]"),
+    KD(kl, "J/m", 0, 1, 0, "stretching modulus k_l (paper N m x 100)"),
+    KD(kb, "J/m", 0, 1, 0, "bending modulus k_b (paper N m x 100)"),
+    KD(ks, "J/m", 0, 1e4, 0, "area penalty k_s (default: 1e4 k_b of the case)"),
+    KI(nodes, "", 3, 100000, "membrane nodes N"),
+    KD(radius, "m", 0, 1e-3, 1, "radius r_0 of the initial circle"),
+    KI(cells, "", 0, 1000, "number of cells, evenly spaced along x at height y0"),
+    KD(y0, "m", 0, 1e-2, 1, "height of the cell centres"),
+    KD(dpdx, "Pa/m", -1e12, 1e12, 0, "driving pressure gradient -dp/dx (> 0 drives toward +x)"),
+    KD(re, "", 0, 1e4, 0, "Reynolds number rho U_max H/mu of the cell-free channel (sets dpdx when given)"),
+    KD(t_stop, "s", 0, 100, 0, "the flow stops here (walls and dpdx set to 0); 0: never"),
+    KI(every, "steps", 1, 100000000, "output interval"),
+    KI(vtk, "0/1", 0, 1, "write VTK files at every output"),
+    KI(png, "0/1", 0, 1, "write PNG pictures at every output"),
+    KI(png_width, "px", 120, 8000, "width of the pictures"),
+    KI(check, "0/1", 0, 1, "1: validate the keys and the cell placement (as circles), then exit"),
+};
+#define NKEYS ((int)(sizeof keys / sizeof keys[0]))
+
+static void defaults(params *p, const char *c)
+{
+    memset(p, 0, sizeof *p);
+    snprintf(p->casename, sizeof p->casename, "%s", c);
+    snprintf(p->out, sizeof p->out, "out/%s", c);
+    p->dt = 1e-6;
+    p->grid = 80;
+    p->width = 20e-6;
+    p->height = 20e-6;
+    p->mu = 1.2e-3;
+    p->rho = 1000;
+    p->s_star = 0.55;
+    p->kl = p->kb = 3e-10;
+    p->ks = -1; /* 1e4 kb unless given */
+    p->nodes = 76;
+    p->radius = 2.8e-6;
+    p->cells = 1;
+    p->y0 = 10e-6;
+    p->every = 1000;
+    p->vtk = 1;
+    p->png = 1;
+    p->png_width = 800;
+    p->t_end = 2e-3;
+    if (!strcmp(c, "shear")) {
+        p->shear_rate = 500;
+        p->t_end = 0.05;
+    } else if (!strcmp(c, "poiseuille")) {
+        p->height = 10e-6;
+        p->y0 = 5e-6;
+        p->kl = p->kb = 5e-11;
+        p->dpdx = 1.958e6; /* Re = 0.17 */
+        p->t_stop = 5e-4;
+        p->t_end = 1.5e-3;
+        p->every = 50;
+    } else if (!strcmp(c, "migrate")) {
+        p->shear_rate = 750;
+        p->kl = p->kb = 5e-11;
+        p->y0 = 5e-6;
+        p->t_end = 0.1;
+        p->every = 5000;
+    } else if (!strcmp(c, "rest")) {
+        p->every = 200;
+    }
+}
+
+typedef struct kv {
+    char key[64], val[1024], where[1100];
+} kv;
+
+static int add_pair(kv *list, int *n, int cap, const char *text, const char *where)
+{
+    const char *eq = strchr(text, '=');
+    size_t kl;
+    if (!eq || eq == text) {
+        fprintf(stderr, "rbc_run: %s: '%s' is not key=value\n", where, text);
+        return -1;
+    }
+    kl = (size_t)(eq - text);
+    while (kl > 0 && (text[kl - 1] == ' ' || text[kl - 1] == '\t')) --kl;
+    if (*n >= cap || kl >= sizeof list[0].key || strlen(eq + 1) >= sizeof list[0].val) {
+        fprintf(stderr, "rbc_run: %s: too many keys or too long a value\n", where);
+        return -1;
+    }
+    memcpy(list[*n].key, text, kl);
+    list[*n].key[kl] = 0;
+    eq++;
+    while (*eq == ' ' || *eq == '\t') ++eq;
+    snprintf(list[*n].val, sizeof list[*n].val, "%s", eq);
+    {
+        size_t vl = strlen(list[*n].val);
+        while (vl > 0 && strchr(" \t\r\n", list[*n].val[vl - 1])) list[*n].val[--vl] = 0;
+    }
+    snprintf(list[*n].where, sizeof list[*n].where, "%s", where);
+    ++*n;
+    return 0;
+}
+
+static int read_config(const char *path, kv *list, int *n, int cap, int depth)
+{
+    FILE *fp = fopen(path, "r");
+    char line[2048], where[1100];
+    int ln = 0;
+    if (!fp) {
+        fprintf(stderr, "rbc_run: config=%s: cannot open: %s\n", path, strerror(errno));
+        return -1;
+    }
+    while (fgets(line, sizeof line, fp)) {
+        char *s = line, *hash = strchr(line, '#');
+        ++ln;
+        if (hash) *hash = 0;
+        while (*s == ' ' || *s == '\t') ++s;
+        if (!*s || *s == '\n' || *s == '\r') continue;
+        snprintf(where, sizeof where, "%s:%d", path, ln);
+        if (!strncmp(s, "config", 6) && strchr(s, '=')) {
+            fprintf(stderr, "rbc_run: %s: config= inside a config file is not allowed\n", where);
+            fclose(fp);
+            return -1;
+        }
+        if (add_pair(list, n, cap, s, where)) {
+            fclose(fp);
+            return -1;
+        }
+    }
+    fclose(fp);
+    (void)depth;
+    return 0;
+}
+
+static int set_key(params *p, const kv *e)
+{
+    int k;
+    for (k = 0; k < NKEYS; ++k)
+        if (!strcmp(keys[k].name, e->key)) break;
+    if (k == NKEYS) {
+        fprintf(stderr, "rbc_run: %s: unknown key '%s' (rbc_run --help lists the keys)\n", e->where, e->key);
+        return -1;
+    }
+    if (keys[k].kind == 2) {
+        char *dst = (char *)p + keys[k].off;
+        const size_t cap = !strcmp(keys[k].name, "case") ? sizeof p->casename : sizeof p->out;
+        if (!*e->val || strlen(e->val) >= cap) {
+            fprintf(stderr, "rbc_run: %s: %s='%s': empty or too long\n", e->where, e->key, e->val);
+            return -1;
+        }
+        strcpy(dst, e->val);
+        return 0;
+    }
+    {
+        char *end;
+        double v;
+        errno = 0;
+        v = strtod(e->val, &end);
+        if (end == e->val || *end || errno == ERANGE || !(v == v) || v - v != 0) {
+            fprintf(stderr, "rbc_run: %s: %s='%s' is not a number\n", e->where, e->key, e->val);
+            return -1;
+        }
+        if (keys[k].kind == 1 && v != floor(v)) {
+            fprintf(stderr, "rbc_run: %s: %s='%s' must be an integer\n", e->where, e->key, e->val);
+            return -1;
+        }
+        if ((keys[k].lo_open ? !(v > keys[k].lo) : !(v >= keys[k].lo)) || !(v <= keys[k].hi)) {
+            fprintf(stderr, "rbc_run: %s: %s=%s %s is out of range %s%g, %g]\n", e->where, e->key, e->val, keys[k].unit,
+                    keys[k].lo_open ? "(" : "[", keys[k].lo, keys[k].hi);
+            return -1;
+        }
+        if (keys[k].kind == 1) *(int *)((char *)p + keys[k].off) = (int)v;
+        else *(double *)((char *)p + keys[k].off) = v;
+    }
+    return 0;
+}
+
+static void help(void)
+{
+    params d;
+    int k;
+    printf("rbc_run key=value ... [config=FILE]   (moduli in J/m; defaults below are case=shear's)\n\n");
+    defaults(&d, "shear");
+    for (k = 0; k < NKEYS; ++k) {
+        char def[64];
+        if (keys[k].kind == 2) snprintf(def, sizeof def, "%s", (char *)&d + keys[k].off);
+        else if (keys[k].kind == 1) snprintf(def, sizeof def, "%d", *(int *)((char *)&d + keys[k].off));
+        else if (!strcmp(keys[k].name, "ks")) snprintf(def, sizeof def, "%g", 1e4 * d.kb);
+        else snprintf(def, sizeof def, "%g", *(double *)((char *)&d + keys[k].off));
+        printf("  %-11s %-10s default %-10s %s\n", keys[k].name, keys[k].unit[0] ? keys[k].unit : "-", def, keys[k].help);
+    }
+    printf("\nCases: relax (E1), rest (E2), shear (E3), poiseuille (E4), migrate (E5); each sets\n"
+           "the paper's values first, then the keys given override them.\n");
+}
+
+static int mkdirs(const char *path)
+{
+    char buf[1024];
+    size_t i, n = strlen(path);
+    if (n >= sizeof buf) return -1;
+    strcpy(buf, path);
+    for (i = 1; i <= n; ++i)
+        if (buf[i] == '/' || buf[i] == 0) {
+            const char c = buf[i];
+            buf[i] = 0;
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+            buf[i] = c;
+        }
+    return 0;
+}
+
+static double wall_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+int main(int argc, char **argv)
+{
+    static kv list[512];
+    int n = 0, i, k, rc;
+    params p;
+    char casename[32] = "shear", msg[1024], path[2048];
+    rbc_relax_config rcfg;
+    rbc_sim_config sc;
+    rbc_sim *sim = NULL;
+    double *rx = NULL, *ry = NULL, *px = NULL, *py = NULL;
+    for (i = 1; i < argc; ++i) {
+        char where[64];
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            help();
+            return 0;
+        }
+        snprintf(where, sizeof where, "argument %d", i);
+        if (!strncmp(argv[i], "config=", 7)) {
+            if (read_config(argv[i] + 7, list, &n, 512, 0)) return 2;
+        } else if (add_pair(list, &n, 512, argv[i], where))
+            return 2;
+    }
+    for (i = 0; i < n; ++i)
+        if (!strcmp(list[i].key, "case")) snprintf(casename, sizeof casename, "%s", list[i].val);
+    if (strcmp(casename, "relax") && strcmp(casename, "rest") && strcmp(casename, "shear") &&
+        strcmp(casename, "poiseuille") && strcmp(casename, "migrate")) {
+        fprintf(stderr, "rbc_run: case='%s': must be relax, rest, shear, poiseuille or migrate\n", casename);
+        return 2;
+    }
+    defaults(&p, casename);
+    for (i = 0; i < n; ++i)
+        if (set_key(&p, &list[i])) return 2;
+    for (i = 0; i < n; ++i)
+        if (!strcmp(list[i].key, "re")) { /* U_max = Re mu/(rho H), -dp/dx = 8 mu U_max/H^2 */
+            const double umax = p.re * p.mu / (p.rho * p.height);
+            p.dpdx = 8 * p.mu * umax / (p.height * p.height);
+        }
+    if (p.ks < 0) p.ks = 1e4 * p.kb;
+    /* the grid must fit the box in whole, even numbers of cells */
+    {
+        const double h = 10e-6 / p.grid, cx = p.width / h, cy = p.height / h;
+        const long nx = (long)floor(cx + 0.5), ny = (long)floor(cy + 0.5);
+        if (fabs(cx - nx) > 1e-6 * cx || nx % 2 || nx < 10) {
+            fprintf(stderr, "rbc_run: width=%g m is %.6g cells of h = %g m: must be an even whole number >= 10 (grid)\n",
+                    p.width, cx, h);
+            return 2;
+        }
+        if (fabs(cy - ny) > 1e-6 * cy || ny % 2 || ny < 4) {
+            fprintf(stderr, "rbc_run: height=%g m is %.6g cells of h = %g m: must be an even whole number >= 4 (grid)\n",
+                    p.height, cy, h);
+            return 2;
+        }
+        sc = rbc_sim_config_init();
+        sc.fluid.length = p.width;
+        sc.fluid.height = p.height;
+        sc.fluid.nx = (int)nx;
+        sc.fluid.ny = (int)ny;
+    }
+    if (p.y0 >= p.height) {
+        fprintf(stderr, "rbc_run: y0=%g m: the cell centre must lie inside the channel (0, height=%g m)\n", p.y0, p.height);
+        return 2;
+    }
+    if (!strcmp(casename, "relax") && p.cells < 1) p.cells = 1;
+    if (p.check) { /* the cells as circles of radius r0, before any work */
+        for (k = 0; k < p.cells; ++k) {
+            const double cx = (k + 0.5) * p.width / p.cells;
+            (void)cx;
+            if (!(p.y0 - p.radius > 0 && p.y0 + p.radius < p.height)) {
+                fprintf(stderr, "rbc_run: y0=%g m: cell %d (radius=%g m) reaches outside the box (0, height=%g m)\n", p.y0, k,
+                        p.radius, p.height);
+                return 2;
+            }
+        }
+        printf("rbc_run: case=%s: keys valid\n", casename);
+        return 0;
+    }
+    /* rest shape */
+    rcfg = rbc_relax_config_init(p.s_star);
+    rcfg.membrane = rbc_membrane_init(p.nodes, p.radius, p.kb, p.s_star);
+    rcfg.membrane.kl = p.kl;
+    rcfg.membrane.ks = p.ks;
+    rx = (double *)malloc(sizeof(double) * 4 * (size_t)p.nodes);
+    if (!rx) return fprintf(stderr, "rbc_run: out of memory\n"), 1;
+    ry = rx + p.nodes;
+    px = ry + p.nodes;
+    py = px + p.nodes;
+    if (mkdirs(p.out)) {
+        fprintf(stderr, "rbc_run: out=%s: cannot create the directory: %s\n", p.out, strerror(errno));
+        return 1;
+    }
+    fprintf(stderr, "rbc_run: case=%s, rest shape s*=%g (N=%d, r0=%g m, kl=%g, kb=%g, ks=%g J/m)...\n", casename, p.s_star,
+            p.nodes, p.radius, p.kl, p.kb, p.ks);
+    {
+        static double hist[3 * 100000];
+        int nh = 0;
+        rbc_relax_result res;
+        FILE *fp;
+        rcfg.history_every = 200;
+        rc = rbc_relax(&rcfg, rx, ry, &res, hist, 100000, &nh, msg, sizeof msg);
+        if (rc != RBC_SUCCESS) return fprintf(stderr, "rbc_run: %s\n", msg), 1;
+        snprintf(path, sizeof path, "%s/relax_energy.csv", p.out);
+        fp = fopen(path, "w");
+        if (!fp) return fprintf(stderr, "rbc_run: cannot write %s: %s\n", path, strerror(errno)), 1;
+        fprintf(fp, "t,e_elastic,e_kinetic\n");
+        for (k = 0; k < nh; ++k) fprintf(fp, "%.17g,%.17g,%.17g\n", hist[3 * k], hist[3 * k + 1], hist[3 * k + 2]);
+        if (fclose(fp) != 0) return fprintf(stderr, "rbc_run: writing %s failed\n", path), 1;
+        fprintf(stderr, "rbc_run: rest shape after %ld steps (%.2f s simulated): E = %.4e J/m\n", res.steps, res.time,
+                res.energy.total);
+    }
+    /* fluid and cells */
+    sc.fluid.dt = p.dt;
+    sc.fluid.viscosity = p.mu;
+    sc.fluid.density = p.rho;
+    sc.fluid.wall_speed_bottom = 0.5 * p.shear_rate * p.height;
+    sc.fluid.wall_speed_top = -0.5 * p.shear_rate * p.height;
+    sc.fluid.body_force_x = p.dpdx;
+    if (rbc_sim_create(&sc, NULL, &sim, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "rbc_run: %s\n", msg), 2;
+    for (k = 0; k < p.cells; ++k) {
+        const double cx = (k + 0.5) * p.width / p.cells;
+        const double ang = !strcmp(casename, "poiseuille") ? 90.0 : 0.0;
+        rbc_polygon_place(p.nodes, rx, ry, cx, p.y0, ang, px, py);
+        rc = rbc_sim_add_cell(sim, &rcfg.membrane, px, py, NULL);
+        if (rc != RBC_SUCCESS) {
+            fprintf(stderr, "rbc_run: cell %d at (x=%g, y0=%g m) does not fit the box (%g x %g m): %s\n", k, cx, p.y0,
+                    p.width, p.height, rbc_sim_message(sim));
+            return 2;
+        }
+    }
+    {
+        /* relax: the rest shape alone, written once at t = 0 */
+        const long nsteps = strcmp(casename, "relax") ? (long)floor(p.t_end / p.dt + 0.5) : 0;
+        char **vtifiles = NULL, **vtpfiles = NULL;
+        double *times = NULL, t0 = wall_s(), tlast = t0, A0[1000], P0[1000], dA[1000], dP[1000];
+        int nout = 0, cap = 0, stopped = 0;
+        long step;
+        FILE *series;
+        char spath[2048], sfinal[2048];
+        snprintf(spath, sizeof spath, "%s/series.csv.part", p.out);
+        snprintf(sfinal, sizeof sfinal, "%s/series.csv", p.out);
+        series = fopen(spath, "w");
+        if (!series) return fprintf(stderr, "rbc_run: cannot write %s: %s\n", spath, strerror(errno)), 1;
+        fputs(rbc_series_header(), series);
+        for (k = 0; k < p.cells && k < 1000; ++k) {
+            rbc_cell_state st;
+            memset(&st, 0, sizeof st);
+            rbc_sim_cell_state(sim, k, &st);
+            A0[k] = st.measures.area;
+            P0[k] = st.measures.perimeter;
+            dA[k] = dP[k] = 0;
+        }
+        for (step = 0; step <= nsteps; ++step) {
+            if (step > 0) {
+                if (!stopped && p.t_stop > 0 && rbc_sim_time(sim) >= p.t_stop - 0.5 * p.dt) {
+                    rbc_fluid_set_body_force(rbc_sim_fluid(sim), 0, 0);
+                    rbc_fluid_set_wall_speeds(rbc_sim_fluid(sim), 0, 0);
+                    stopped = 1;
+                    fprintf(stderr, "rbc_run: flow stopped at t = %g s\n", rbc_sim_time(sim));
+                }
+                if ((rc = rbc_sim_step(sim)) != RBC_SUCCESS) {
+                    fclose(series);
+                    fprintf(stderr, "rbc_run: %s: %s (data so far in %s)\n", rbc_result_string(rc), rbc_sim_message(sim), spath);
+                    return 1;
+                }
+                for (k = 0; k < p.cells && k < 1000; ++k) {
+                    rbc_cell_state st;
+                    memset(&st, 0, sizeof st);
+                    rbc_sim_cell_state(sim, k, &st);
+                    dA[k] = fmax(dA[k], fabs(st.measures.area / A0[k] - 1));
+                    dP[k] = fmax(dP[k], fabs(st.measures.perimeter / P0[k] - 1));
+                }
+            }
+            if (step % p.every == 0 || step == nsteps) {
+                if (rbc_series_rows(series, sim) != RBC_SUCCESS) {
+                    fclose(series);
+                    return fprintf(stderr, "rbc_run: writing %s failed: %s\n", spath, strerror(errno)), 1;
+                }
+                if (p.vtk) {
+                    char fv[64], fp_[64];
+                    if (nout == cap) {
+                        cap = cap ? 2 * cap : 64;
+                        vtifiles = (char **)realloc(vtifiles, sizeof(char *) * (size_t)cap);
+                        vtpfiles = (char **)realloc(vtpfiles, sizeof(char *) * (size_t)cap);
+                        times = (double *)realloc(times, sizeof(double) * (size_t)cap);
+                        if (!vtifiles || !vtpfiles || !times) return fprintf(stderr, "rbc_run: out of memory\n"), 1;
+                    }
+                    snprintf(fv, sizeof fv, "fluid_%06d.vti", nout);
+                    snprintf(fp_, sizeof fp_, "cells_%06d.vtp", nout);
+                    vtifiles[nout] = strdup(fv);
+                    vtpfiles[nout] = strdup(fp_);
+                    times[nout] = rbc_sim_time(sim);
+                    snprintf(path, sizeof path, "%s/%s", p.out, fv);
+                    rc = rbc_write_vti(sim, path, msg, sizeof msg);
+                    snprintf(path, sizeof path, "%s/%s", p.out, fp_);
+                    if (rc == RBC_SUCCESS) rc = rbc_write_vtp(sim, path, msg, sizeof msg);
+                    ++nout;
+                    snprintf(path, sizeof path, "%s/fluid.pvd", p.out);
+                    if (rc == RBC_SUCCESS) rc = rbc_write_pvd(path, nout, times, (const char *const *)vtifiles, msg, sizeof msg);
+                    snprintf(path, sizeof path, "%s/cells.pvd", p.out);
+                    if (rc == RBC_SUCCESS) rc = rbc_write_pvd(path, nout, times, (const char *const *)vtpfiles, msg, sizeof msg);
+                    if (rc != RBC_SUCCESS) return fprintf(stderr, "rbc_run: %s\n", msg), 1;
+                }
+                if (p.png) {
+                    const int pwid = p.png_width, phei = (int)(p.png_width * p.height / p.width * 0.9) + 20;
+                    snprintf(path, sizeof path, "%s/frame_%06ld.png", p.out, step / p.every);
+                    if ((rc = rbc_render_png(sim, path, pwid, phei, msg, sizeof msg)) != RBC_SUCCESS)
+                        return fprintf(stderr, "rbc_run: %s\n", msg), 1;
+                }
+            }
+            if (wall_s() - tlast > 2.0 && step > 0) {
+                const double el = wall_s() - t0, rate = step / el;
+                tlast = wall_s();
+                fprintf(stderr, "  t = %.4g ms of %.4g ms (%.0f %%), %.0f steps/s, ETA %.0f s\n", 1e3 * rbc_sim_time(sim),
+                        1e3 * p.t_end, 100.0 * step / nsteps, rate, (nsteps - step) / rate);
+            }
+        }
+        if (fclose(series) != 0 || rename(spath, sfinal) != 0)
+            return fprintf(stderr, "rbc_run: finishing %s failed: %s\n", sfinal, strerror(errno)), 1;
+        snprintf(path, sizeof path, "%s/cells_final.csv", p.out);
+        if ((rc = rbc_write_cells_csv(sim, path, msg, sizeof msg)) == RBC_SUCCESS) {
+            char g[2048];
+            snprintf(g, sizeof g, "%s/final_fluid.vtk", p.out);
+            snprintf(path, sizeof path, "%s/final_cells.vtk", p.out);
+            rc = rbc_write_vtk_legacy(sim, g, path, msg, sizeof msg);
+        }
+        if (rc == RBC_SUCCESS) {
+            snprintf(path, sizeof path, "%s/final.png", p.out);
+            rc = rbc_render_png(sim, path, p.png_width, (int)(p.png_width * p.height / p.width * 0.9) + 20, msg, sizeof msg);
+        }
+        if (rc != RBC_SUCCESS) return fprintf(stderr, "rbc_run: %s\n", msg), 1;
+        printf("rbc_run: case=%s done: %ld steps, t = %.6g s, %.1f s wall\n", casename, nsteps, rbc_sim_time(sim),
+               wall_s() - t0);
+        for (k = 0; k < p.cells && k < 1000; ++k) {
+            rbc_cell_state st;
+            memset(&st, 0, sizeof st);
+            rbc_sim_cell_state(sim, k, &st);
+            printf("  cell %d: max |dA/A| = %.2e, max |dP/P| = %.2e, angle %.2f deg, marker %.1f deg, centre (%.4g, %.4g) um, "
+                   "E = %.4e J/m\n",
+                   k, dA[k], dP[k], st.measures.angle_deg, st.marker_deg, 1e6 * st.measures.cx, 1e6 * st.measures.cy,
+                   st.energy.total);
+        }
+        printf("  files in %s/: series.csv, cells_final.csv, relax_energy.csv%s%s, final.png, final_*.vtk\n", p.out,
+               p.vtk ? ", fluid.pvd + cells.pvd (open in ParaView)" : "", p.png ? ", frame_*.png" : "");
+        for (k = 0; k < nout; ++k) free(vtifiles[k]), free(vtpfiles[k]);
+        free(vtifiles);
+        free(vtpfiles);
+        free(times);
+    }
+    rbc_sim_destroy(sim);
+    free(rx);
+    return 0;
+}
