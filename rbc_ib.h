@@ -291,6 +291,15 @@ RBC_IB_DEF int rbc_polygon_measures(int n, const double *x, const double *y, rbc
 /* RBC_SUCCESS, or RBC_ERROR_MEMBRANE_SELF_INTERSECTING (two springs cross, or
    the area is not positive) */
 RBC_IB_DEF int rbc_polygon_check(int n, const double *x, const double *y);
+/* Parachute measure for a flow along +x: the depth of the rear (upstream)
+   concavity along the flow over the cell's length across it,
+   (x_c - x_min)/(y_max - y_min), x_c the rearmost crossing of the boundary
+   with the line y = centroid y. 0 for a convex rear. */
+RBC_IB_DEF double rbc_polygon_parachute(int n, const double *x, const double *y);
+/* Hausdorff distance between two closed polygons after moving B's centroid
+   onto A's (shape difference without the translation), m */
+RBC_IB_DEF double rbc_polygon_distance(int na, const double *xa, const double *ya, int nb, const double *xb,
+                                       const double *yb);
 /* (ox, oy) = the shape (x, y) moved so that its centroid is at (cx, cy) and
    its long axis at angle_deg to the x axis (e.g. a rest shape from
    rbc_relax, ready for rbc_sim_add_cell). ox may not alias x. */
@@ -2331,6 +2340,57 @@ RBC_IB_DEF int rbc_polygon_place(int n, const double *x, const double *y, double
         oy[i] = cy + s * dx + c * dy;
     }
     return RBC_SUCCESS;
+}
+
+RBC_IB_DEF double rbc_polygon_parachute(int n, const double *x, const double *y)
+{
+    rbc_measures m;
+    double xc = 1e300, xmin = 1e300, ymin = 1e300, ymax = -1e300;
+    int i;
+    if (rbc_polygon_measures(n, x, y, &m) != RBC_SUCCESS) return 0;
+    for (i = 0; i < n; ++i) {
+        const int j = i + 1 == n ? 0 : i + 1;
+        xmin = fmin(xmin, x[i]);
+        ymin = fmin(ymin, y[i]);
+        ymax = fmax(ymax, y[i]);
+        if ((y[i] - m.cy) * (y[j] - m.cy) <= 0 && y[i] != y[j]) {
+            const double t = (m.cy - y[i]) / (y[j] - y[i]);
+            xc = fmin(xc, x[i] + t * (x[j] - x[i]));
+        }
+    }
+    return (xc - xmin) / (ymax - ymin);
+}
+
+/* distance from point p to the closed polygon (x, y) shifted by (dx, dy) */
+static double rbc__point_polygon(double px, double py, int n, const double *x, const double *y, double dx, double dy)
+{
+    double best = 1e300;
+    int i;
+    for (i = 0; i < n; ++i) {
+        const int j = i + 1 == n ? 0 : i + 1;
+        const double ax = x[i] + dx, ay = y[i] + dy, bx = x[j] + dx - ax, by = y[j] + dy - ay;
+        const double L2 = bx * bx + by * by;
+        double t = L2 > 0 ? ((px - ax) * bx + (py - ay) * by) / L2 : 0;
+        if (t < 0) t = 0;
+        if (t > 1) t = 1;
+        best = fmin(best, hypot(px - ax - t * bx, py - ay - t * by));
+    }
+    return best;
+}
+
+RBC_IB_DEF double rbc_polygon_distance(int na, const double *xa, const double *ya, int nb, const double *xb,
+                                       const double *yb)
+{
+    rbc_measures ma, mb;
+    double d = 0;
+    int i;
+    if (rbc_polygon_measures(na, xa, ya, &ma) != RBC_SUCCESS || rbc_polygon_measures(nb, xb, yb, &mb) != RBC_SUCCESS)
+        return 1e300;
+    for (i = 0; i < na; ++i)
+        d = fmax(d, rbc__point_polygon(xa[i], ya[i], nb, xb, yb, ma.cx - mb.cx, ma.cy - mb.cy));
+    for (i = 0; i < nb; ++i)
+        d = fmax(d, rbc__point_polygon(xb[i] + ma.cx - mb.cx, yb[i] + ma.cy - mb.cy, na, xa, ya, 0, 0));
+    return d;
 }
 
 static double rbc__orient(double ax, double ay, double bx, double by, double cx, double cy)

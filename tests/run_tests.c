@@ -12,12 +12,14 @@ int test_failures = 0;
 #include "test_fluid.c"
 #include "test_cell.c"
 #include "test_io.c"
+#include "test_paper.c"
 
 static const test_case all_tests[] = {
     FFT_TESTS
     FLUID_TESTS
     CELL_TESTS
     IO_TESTS
+    PAPER_TESTS
 };
 
 int main(int argc, char **argv)
