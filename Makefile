@@ -17,7 +17,7 @@ B       := build
 # the benchmark is built for this machine: vectorized for its CPU
 BENCH_CFLAGS ?= -O3 -march=native
 
-.PHONY: all test test-openblas test-io test-run-keys validate demo bench deps compile-check cc-lines clean
+.PHONY: all test test-openblas test-io test-run-keys validate paper demo bench deps compile-check cc-lines clean
 
 all: $(B)/run_tests $(B)/fluid_channel $(B)/rbc_bench $(B)/rbc_run
 
@@ -96,6 +96,10 @@ $(B)/validate: tests/validate.c tests/test.h rbc_ib.h | deps $(B)
 
 validate: $(B)/validate
 	@$(B)/validate
+
+# every experiment of the paper at its resolution: figures/ and VALIDATION.md (< 60 min, 2 cores)
+paper: $(B)/rbc_run
+	@bash tools/paper.sh
 
 # a biconcave cell tank-treading at 500 1/s, about a minute
 demo: $(B)/rbc_run

@@ -247,6 +247,9 @@ RBC_IB_DEF const double *rbc_fluid_velocity_y(const rbc_fluid *fluid);
 RBC_IB_DEF const double *rbc_fluid_pressure(const rbc_fluid *fluid);
 RBC_IB_DEF int rbc_fluid_divergence(const rbc_fluid *fluid, double *out);
 RBC_IB_DEF double rbc_fluid_kinetic_energy(const rbc_fluid *fluid);
+/* flow rate per unit depth through the channel, m^2/s: the x-average of the
+   trapezoidal integral of u over y */
+RBC_IB_DEF double rbc_fluid_flux(const rbc_fluid *fluid);
 RBC_IB_DEF int rbc_fluid_nx(const rbc_fluid *fluid);
 RBC_IB_DEF int rbc_fluid_ny(const rbc_fluid *fluid);
 RBC_IB_DEF double rbc_fluid_h(const rbc_fluid *fluid);
@@ -390,8 +393,8 @@ RBC_IB_DEF int rbc_write_vtk_legacy(const rbc_sim *sim, const char *grid_path, c
 /* a ParaView collection listing count files with their times */
 RBC_IB_DEF int rbc_write_pvd(const char *path, int count, const double *times, const char *const *files,
                              char *message, size_t message_size);
-/* series.csv: header, then one row per cell per output time;
-   cells_final.csv: cell,node,x,y */
+/* series.csv: header, then one row per cell per output time (parachute:
+   rbc_polygon_parachute); cells_final.csv: cell,node,x,y */
 RBC_IB_DEF const char *rbc_series_header(void);
 RBC_IB_DEF int rbc_series_rows(FILE *out, const rbc_sim *sim);
 RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *sim, const char *path, char *message, size_t message_size);
@@ -2137,6 +2140,17 @@ RBC_IB_DEF double rbc_fluid_kinetic_energy(const rbc_fluid *f)
     return 0.5 * f->cfg.density * f->h * f->h * e;
 }
 
+RBC_IB_DEF double rbc_fluid_flux(const rbc_fluid *f)
+{
+    double q = 0;
+    int k;
+    for (k = 0; k < f->nnode; ++k) {
+        const int j = k / f->nx;
+        q += (j == 0 || j == f->ny) ? 0.5 * f->u[k] : f->u[k];
+    }
+    return q * f->h / f->nx;
+}
+
 RBC_IB_DEF double *rbc_fluid_force_x(rbc_fluid *f) { return f->fx; }
 RBC_IB_DEF double *rbc_fluid_force_y(rbc_fluid *f) { return f->fy; }
 RBC_IB_DEF const double *rbc_fluid_velocity_x(const rbc_fluid *f) { return f->u; }
@@ -3595,7 +3609,7 @@ RBC_IB_DEF int rbc_write_pvd(const char *path, int count, const double *times, c
 
 RBC_IB_DEF const char *rbc_series_header(void)
 {
-    return "t,cell,cx,cy,area,perimeter,e_stretch,e_bend,e_area,angle_deg,marker_deg,reduced_area,e_total\n";
+    return "t,cell,cx,cy,area,perimeter,e_stretch,e_bend,e_area,angle_deg,marker_deg,reduced_area,e_total,parachute\n";
 }
 
 RBC_IB_DEF int rbc_series_rows(FILE *out, const rbc_sim *s)
@@ -3604,10 +3618,11 @@ RBC_IB_DEF int rbc_series_rows(FILE *out, const rbc_sim *s)
     if (!out || !s) return RBC_ERROR_INVALID_ARGUMENT;
     for (ci = 0; ci < s->ncell; ++ci) {
         const rbc_cell_state *st = &s->cells[ci].state;
-        if (fprintf(out, "%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s->fluid->t, ci,
-                    st->measures.cx, st->measures.cy, st->measures.area, st->measures.perimeter, st->energy.stretch,
+        const double para = rbc_polygon_parachute(s->cells[ci].m.nodes, s->cells[ci].x, s->cells[ci].y);
+        if (fprintf(out, "%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", s->fluid->t,
+                    ci, st->measures.cx, st->measures.cy, st->measures.area, st->measures.perimeter, st->energy.stretch,
                     st->energy.bend, st->energy.area, st->measures.angle_deg, st->marker_deg, st->measures.reduced_area,
-                    st->energy.total) < 0)
+                    st->energy.total, para) < 0)
             return RBC_ERROR_IO;
     }
     return fflush(out) == 0 ? RBC_SUCCESS : RBC_ERROR_IO;

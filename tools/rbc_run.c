@@ -31,7 +31,7 @@
 
 typedef struct params {
     char casename[32], out[1024];
-    double t_end, dt, width, height, shear_rate, mu, rho, s_star, kl, kb, ks, radius, y0, dpdx, re, t_stop;
+    double t_end, dt, width, height, shear_rate, mu, rho, s_star, kl, kb, ks, radius, y0, dpdx, re, t_stop, stop_center;
     int grid, nodes, cells, every, vtk, png, png_width, check;
 } params;
 
@@ -67,6 +67,7 @@ static const key keys[] = {
     KD(dpdx, "Pa/m", -1e12, 1e12, 0, "driving pressure gradient -dp/dx (> 0 drives toward +x)"),
     KD(re, "", 0, 1e4, 0, "Reynolds number rho U_max H/mu of the cell-free channel (sets dpdx when given)"),
     KD(t_stop, "s", 0, 100, 0, "the flow stops here (walls and dpdx set to 0); 0: never"),
+    KD(stop_center, "m", 0, 1e-2, 0, "end the run once every centroid is this close to the centre line; 0: never"),
     KI(every, "steps", 1, 100000000, "output interval"),
     KI(vtk, "0/1", 0, 1, "write VTK files at every output"),
     KI(png, "0/1", 0, 1, "write PNG pictures at every output"),
@@ -401,14 +402,32 @@ int main(int argc, char **argv)
         char **vtifiles = NULL, **vtpfiles = NULL;
         double *times = NULL, t0 = wall_s(), tlast = t0, A0[1000], P0[1000], dA[1000], dP[1000];
         int nout = 0, cap = 0, stopped = 0;
-        long step;
-        FILE *series;
+        long step, nsteps_done = -1;
+        FILE *series, *fflux;
+        double q0 = 0;
         char spath[2048], sfinal[2048];
         snprintf(spath, sizeof spath, "%s/series.csv.part", p.out);
         snprintf(sfinal, sizeof sfinal, "%s/series.csv", p.out);
         series = fopen(spath, "w");
         if (!series) return fprintf(stderr, "rbc_run: cannot write %s: %s\n", spath, strerror(errno)), 1;
         fputs(rbc_series_header(), series);
+        snprintf(path, sizeof path, "%s/cells_initial.csv", p.out);
+        if ((rc = rbc_write_cells_csv(sim, path, msg, sizeof msg)) != RBC_SUCCESS) return fprintf(stderr, "rbc_run: %s\n", msg), 1;
+        {
+            /* the cell-free discrete flux at this -dp/dx: the nodal parabola
+               (exact for the 5-point Laplacian) plus the Couette part */
+            const double hh = p.height / sc.fluid.ny;
+            q0 = 0;
+            for (k = 0; k <= sc.fluid.ny; ++k) {
+                const double yy = k * hh, w = (k == 0 || k == sc.fluid.ny) ? 0.5 : 1.0;
+                q0 += w * hh * (p.dpdx * yy * (p.height - yy) / (2 * p.mu) +
+                                sc.fluid.wall_speed_bottom + (sc.fluid.wall_speed_top - sc.fluid.wall_speed_bottom) * yy / p.height);
+            }
+        }
+        snprintf(path, sizeof path, "%s/flux.csv", p.out);
+        fflux = fopen(path, "w");
+        if (!fflux) return fprintf(stderr, "rbc_run: cannot write %s: %s\n", path, strerror(errno)), 1;
+        fprintf(fflux, "t,flux,flux_cell_free,ratio\n");
         for (k = 0; k < p.cells && k < 1000; ++k) {
             rbc_cell_state st;
             memset(&st, 0, sizeof st);
@@ -438,7 +457,28 @@ int main(int argc, char **argv)
                     dP[k] = fmax(dP[k], fabs(st.measures.perimeter / P0[k] - 1));
                 }
             }
+            if (p.stop_center > 0 && step > 0) {
+                int near = 1;
+                for (k = 0; k < p.cells; ++k) {
+                    rbc_cell_state st;
+                    memset(&st, 0, sizeof st);
+                    rbc_sim_cell_state(sim, k, &st);
+                    near &= fabs(st.measures.cy - 0.5 * p.height) < p.stop_center;
+                }
+                if (near) {
+                    fprintf(stderr, "rbc_run: every centroid within %g m of the centre line at t = %g s\n", p.stop_center,
+                            rbc_sim_time(sim));
+                    nsteps_done = step;
+                    step = nsteps; /* write the last output now */
+                }
+            }
             if (step % p.every == 0 || step == nsteps) {
+                {
+                    const double q = rbc_fluid_flux(rbc_sim_fluid(sim));
+                    const double qf = stopped ? 0.0 : q0;
+                    fprintf(fflux, "%.17g,%.17g,%.17g,%.17g\n", rbc_sim_time(sim), q, qf, qf != 0 ? q / qf : 0.0);
+                    fflush(fflux);
+                }
                 if (rbc_series_rows(series, sim) != RBC_SUCCESS) {
                     fclose(series);
                     return fprintf(stderr, "rbc_run: writing %s failed: %s\n", spath, strerror(errno)), 1;
@@ -482,6 +522,7 @@ int main(int argc, char **argv)
                         1e3 * p.t_end, 100.0 * step / nsteps, rate, (nsteps - step) / rate);
             }
         }
+        fclose(fflux);
         if (fclose(series) != 0 || rename(spath, sfinal) != 0)
             return fprintf(stderr, "rbc_run: finishing %s failed: %s\n", sfinal, strerror(errno)), 1;
         snprintf(path, sizeof path, "%s/cells_final.csv", p.out);
@@ -496,7 +537,7 @@ int main(int argc, char **argv)
             rc = rbc_render_png(sim, path, p.png_width, (int)(p.png_width * p.height / p.width * 0.9) + 20, msg, sizeof msg);
         }
         if (rc != RBC_SUCCESS) return fprintf(stderr, "rbc_run: %s\n", msg), 1;
-        printf("rbc_run: case=%s done: %ld steps, t = %.6g s, %.1f s wall\n", casename, nsteps, rbc_sim_time(sim),
+        printf("rbc_run: case=%s done: %ld steps, t = %.6g s, %.1f s wall\n", casename, nsteps_done >= 0 ? nsteps_done : nsteps, rbc_sim_time(sim),
                wall_s() - t0);
         for (k = 0; k < p.cells && k < 1000; ++k) {
             rbc_cell_state st;
@@ -507,7 +548,7 @@ int main(int argc, char **argv)
                    k, dA[k], dP[k], st.measures.angle_deg, st.marker_deg, 1e6 * st.measures.cx, 1e6 * st.measures.cy,
                    st.energy.total);
         }
-        printf("  files in %s/: series.csv, cells_final.csv, relax_energy.csv%s%s, final.png, final_*.vtk\n", p.out,
+        printf("  files in %s/: series.csv, flux.csv, cells_initial.csv, cells_final.csv, relax_energy.csv%s%s, final.png, final_*.vtk\n", p.out,
                p.vtk ? ", fluid.pvd + cells.pvd (open in ParaView)" : "", p.png ? ", frame_*.png" : "");
         for (k = 0; k < nout; ++k) free(vtifiles[k]), free(vtpfiles[k]);
         free(vtifiles);

@@ -1,0 +1,46 @@
+/* migration.c - the paper's E5: a biconcave cell (s* = 0.55, k = 5e-11 J/m)
+   5 um above the bottom wall of a 20 x 20 um Couette box at 750 1/s (walls
+   at +-7.5 mm/s) drifts toward the centre line. Prints the distance from
+   the centre line every 10 ms up to 0.2 s (about 2 minutes) and writes
+   migration.csv (t, cx, cy) and migration.png.
+
+   Build (from the repository top):
+       cc -O3 -march=native -I. examples/migration.c -o migration -llapack -lblas -lz -lm
+*/
+#define RBC_IB_IMPLEMENTATION
+#include "rbc_ib.h"
+#include <math.h>
+#include <stdio.h>
+
+int main(void)
+{
+    rbc_relax_config rc = rbc_relax_config_init(0.55);
+    rbc_sim_config sc = rbc_sim_config_init();
+    rbc_sim *sim;
+    double x[76], y[76], px[76], py[76];
+    char msg[512];
+    FILE *fp = fopen("migration.csv", "w");
+    long step;
+    if (!fp) return fprintf(stderr, "cannot write migration.csv\n"), 1;
+    rc.membrane = rbc_membrane_init(76, 2.8e-6, 5e-11, 0.55);
+    if (rbc_relax(&rc, x, y, NULL, NULL, 0, NULL, msg, sizeof msg)) return fprintf(stderr, "%s\n", msg), 1;
+    sc.fluid.wall_speed_bottom = 7.5e-3;
+    sc.fluid.wall_speed_top = -7.5e-3;
+    rbc_polygon_place(76, x, y, 10e-6, 5e-6, 0.0, px, py);
+    if (rbc_sim_create(&sc, NULL, &sim, msg, sizeof msg) || rbc_sim_add_cell(sim, &rc.membrane, px, py, NULL))
+        return fprintf(stderr, "set-up failed\n"), 1;
+    fprintf(fp, "t,cx,cy\n");
+    for (step = 0; step <= 200000; ++step) {
+        rbc_cell_state st;
+        if (step > 0 && rbc_sim_step(sim)) return fprintf(stderr, "%s\n", rbc_sim_message(sim)), 1;
+        rbc_sim_cell_state(sim, 0, &st);
+        if (step % 1000 == 0) fprintf(fp, "%.9g,%.9g,%.9g\n", rbc_sim_time(sim), st.measures.cx, st.measures.cy);
+        if (step % 10000 == 0)
+            printf("t = %5.3f s: %.3f um from the centre line, angle %.1f deg\n", rbc_sim_time(sim),
+                   1e6 * fabs(st.measures.cy - 10e-6), st.measures.angle_deg);
+    }
+    fclose(fp);
+    if (rbc_render_png(sim, "migration.png", 600, 560, msg, sizeof msg)) return fprintf(stderr, "%s\n", msg), 1;
+    rbc_sim_destroy(sim);
+    return 0;
+}

@@ -1,0 +1,48 @@
+/* poiseuille.c - the paper's E4: a biconcave cell (s* = 0.55, k = 5e-11 J/m)
+   across a 20 x 10 um channel driven by -dp/dx = 1.958e6 Pa/m (Re = 0.17);
+   the flow stops at 0.5 ms and the cell recovers. Prints the energy and
+   the parachute measure, writes poiseuille_<ms>.png and .vtp.
+
+   Build (from the repository top):
+       cc -O3 -march=native -I. examples/poiseuille.c -o poiseuille -llapack -lblas -lz -lm
+*/
+#define RBC_IB_IMPLEMENTATION
+#include "rbc_ib.h"
+#include <stdio.h>
+
+int main(void)
+{
+    rbc_relax_config rc = rbc_relax_config_init(0.55);
+    rbc_sim_config sc = rbc_sim_config_init();
+    rbc_sim *sim;
+    double x[76], y[76], px[76], py[76];
+    char msg[512], name[64];
+    int step;
+    rc.membrane = rbc_membrane_init(76, 2.8e-6, 5e-11, 0.55);
+    if (rbc_relax(&rc, x, y, NULL, NULL, 0, NULL, msg, sizeof msg)) return fprintf(stderr, "%s\n", msg), 1;
+    sc.fluid.height = 10e-6;
+    sc.fluid.ny = 80;
+    sc.fluid.body_force_x = 1.958e6;
+    rbc_polygon_place(76, x, y, 10e-6, 5e-6, 90.0, px, py); /* long axis across the channel */
+    if (rbc_sim_create(&sc, NULL, &sim, msg, sizeof msg) || rbc_sim_add_cell(sim, &rc.membrane, px, py, NULL))
+        return fprintf(stderr, "set-up failed\n"), 1;
+    for (step = 0; step <= 8000; ++step) {
+        if (step == 500) rbc_fluid_set_body_force(rbc_sim_fluid(sim), 0, 0); /* the flow stops */
+        if (step > 0 && rbc_sim_step(sim)) return fprintf(stderr, "%s\n", rbc_sim_message(sim)), 1;
+        if (step == 0 || step == 250 || step == 500 || step == 1000 || step == 8000) {
+            rbc_cell_state st;
+            const double *cx, *cy;
+            int n;
+            rbc_sim_cell_state(sim, 0, &st);
+            rbc_sim_cell_nodes(sim, 0, &cx, &cy, &n);
+            printf("t = %4.2f ms: energy %.4e J/m, parachute %.3f, centroid (%.2f, %.3f) um\n", 1e3 * rbc_sim_time(sim),
+                   st.energy.total, rbc_polygon_parachute(n, cx, cy), 1e6 * st.measures.cx, 1e6 * st.measures.cy);
+            sprintf(name, "poiseuille_%04.2f.png", 1e3 * rbc_sim_time(sim));
+            if (rbc_render_png(sim, name, 640, 340, msg, sizeof msg)) return fprintf(stderr, "%s\n", msg), 1;
+            sprintf(name, "poiseuille_%04.2f.vtp", 1e3 * rbc_sim_time(sim));
+            if (rbc_write_vtp(sim, name, msg, sizeof msg)) return fprintf(stderr, "%s\n", msg), 1;
+        }
+    }
+    rbc_sim_destroy(sim);
+    return 0;
+}

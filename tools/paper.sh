@@ -1,0 +1,276 @@
+#!/usr/bin/env bash
+# make paper: every experiment of SPEC.md section 4 at the paper's resolution
+# (h = 0.125 um, dt = 1 us), two runs at a time, then figures/ and
+# VALIDATION.md from the runs' CSV files. Runs go to out/paper/<name>/ with
+# a log each; progress is one line per finished run. Needs gnuplot for the
+# figures (gnuplot-nox). Moduli: J/m, the paper's N m x 100 (SPEC.md 3).
+set -u
+top=$(cd "$(dirname "$0")/.." && pwd)
+cd "$top"
+R=build/rbc_run
+O=out/paper
+F=figures
+jobs=${JOBS:-2}
+mkdir -p "$O" "$F"
+t0=$(date +%s)
+
+# ---- the runs: name, then rbc_run keys. Longest first.
+{
+  # E5: lateral migration, 750 1/s, k = 5e-11 J/m, centre 5 um above the bottom wall
+  for s in 1.00 0.90 0.55; do
+    echo "mig_$s case=migrate s_star=$s t_end=1.5 stop_center=1e-7 every=2000 vtk=0 png=0"; done
+  # E5 stiffness sweep (first 0.1 s: migration velocity) and a resolution check
+  for s in 0.55 0.90 1.00; do for k in 2.5e-11 1e-10; do
+    echo "migk_${s}_$k case=migrate s_star=$s kl=$k kb=$k t_end=0.1 every=2000 vtk=0 png=0"; done; done
+  echo "migres_0.55_g120 case=migrate s_star=0.55 grid=120 t_end=0.05 every=1000 vtk=0 png=0"
+  # E3: tank-treading frequency against shear rate, 23 cP, k = 3e-10 J/m
+  for g in 250 500 750 1000 1500; do
+    te=$(awk -v g=$g 'BEGIN{printf "%.4f", 0.02 + 1.6/(0.04*g)}')
+    echo "freq_$g case=shear mu=0.023 shear_rate=$g t_end=$te every=100 vtk=0 png=0"; done
+  # E3: inclination angle against s* at 500 1/s (Fig. 4 pictures for 0.55 and 0.9)
+  for s in 0.50 0.55 0.60 0.70 0.80 0.90 0.95; do
+    pic=0; [ $s = 0.55 ] || [ $s = 0.90 ] && pic=1
+    echo "shear_$s case=shear s_star=$s t_end=0.03 every=200 vtk=0 png=$pic png_width=700"; done
+  # E4: Poiseuille, Re 0.17, flow stopped at 0.5 ms; one cell in 20 x 10 um, two in 10 x 10 um
+  for s in 0.55 0.90; do
+    echo "poi1_$s case=poiseuille s_star=$s t_end=10e-3 every=250 vtk=0 png=1 png_width=600"
+    echo "poi2_$s case=poiseuille s_star=$s width=10e-6 cells=2 t_end=10e-3 every=250 vtk=0 png=1 png_width=400"; done
+  # E2: rest shapes in still plasma, 2 ms
+  for s in 0.55 0.90; do echo "rest_$s case=rest s_star=$s t_end=2e-3 every=200 vtk=0 png=0"; done
+  # E1: rest shapes, s* = 0.50 ... 1.00, and k_l = k_b/10
+  for s in 0.50 0.55 0.60 0.65 0.70 0.75 0.80 0.85 0.90 0.95 1.00; do
+    echo "relax_$s case=relax s_star=$s vtk=0 png=0"; done
+  echo "relaxkl_0.55 case=relax s_star=0.55 kl=3e-11 vtk=0 png=0"
+  echo "relaxkl_0.90 case=relax s_star=0.90 kl=3e-11 vtk=0 png=0"
+} > "$O/jobs.txt"
+
+run_one() {
+  name=$1; shift
+  s=$(date +%s)
+  if "$R" "$@" out="$O/$name" > "$O/$name.log" 2>&1; then st=ok; else st=FAILED; fi
+  echo "paper: $st $name ($(( $(date +%s) - s )) s)"
+}
+export -f run_one
+export R O
+if [ "${SKIP_RUNS:-0}" != 1 ]; then
+  echo "paper: $(wc -l < "$O/jobs.txt") runs, $jobs at a time (logs in $O/*.log)"
+  xargs -P "$jobs" -L 1 bash -c 'run_one "$@"' _ < "$O/jobs.txt"
+  echo "paper: runs done in $(( $(date +%s) - t0 )) s"
+fi
+
+# ---- analysis helpers (awk over series.csv: t,cell,cx,cy,area,perimeter,e_stretch,e_bend,e_area,angle_deg,marker_deg,reduced_area,e_total,parachute)
+last() { awk -F, -v c="$2" 'NR > 1 { v = $c } END { print v }' "$1"; }
+# shape of a rest shape: biconcave if the curvature changes sign in two runs
+shape_class() {
+  awk -F, 'NR > 1 { x[n] = $3; y[n] = $4; n++ } END {
+    runs = 0; for (i = 0; i < n; i++) { p = (i + n - 1) % n; q = (i + 1) % n
+      cr = (x[i]-x[p])*(y[q]-y[i]) - (y[i]-y[p])*(x[q]-x[i]); cc[i] = cr < 0 }
+    for (i = 0; i < n; i++) if (cc[i] && !cc[(i + n - 1) % n]) runs++
+    print (runs == 2 ? "biconcave" : runs == 0 ? "convex" : runs " dimples") }' "$1"; }
+# tank-treading frequency: after the angle settles (< 0.05 deg per ms), whole turns of the marker over time
+ttfreq() {
+  awk -F, 'NR > 1 { t[n] = $1; a[n] = $10; m[n] = $11; n++ } END {
+    dt = t[1] - t[0]; w = int(1e-3 / dt + 0.5); s = -1
+    for (i = w; i < n; i++) if (s < 0 && (a[i] - a[i-w])^2 < 0.05^2) s = i
+    if (s < 0) { print "nan nan nan"; exit }
+    turns = int((m[n-1] - m[s]) / 360); if (turns < 1) { print "nan", a[n-1], t[s]; exit }
+    for (i = s; i < n; i++) if (m[i] - m[s] >= 360 * turns) { print turns / (t[i] - t[s]), a[n-1], t[s]; exit } }' "$1"; }
+
+# ---- E1
+e1_rows=""; last_bic=none
+for s in 0.50 0.55 0.60 0.65 0.70 0.75 0.80 0.85 0.90 0.95 1.00; do
+  d="$O/relax_$s"; [ -f "$d/cells_final.csv" ] || continue
+  c=$(shape_class "$d/cells_final.csv"); [ "$c" = biconcave ] && last_bic=$s
+  red=$(last "$d/series.csv" 12)
+  e1_rows+="| $s | $c | $(printf %.4f "$red") | $(printf %.4e "$(last "$d/series.csv" 13)") |"$'\n'
+done
+# ---- E2
+e2_rows=""
+for s in 0.55 0.90; do
+  d="$O/rest_$s"; [ -f "$d/series.csv" ] || continue
+  drift=$(paste -d, "$d/cells_initial.csv" "$d/cells_final.csv" | awk -F, 'NR > 1 { dx = $7 - $3; dy = $8 - $4; r = sqrt(dx*dx + dy*dy); if (r > m) m = r } END { printf "%.2e", m }')
+  de=$(awk -F, 'NR == 2 { e0 = $13 } NR > 1 { d = ($13 - e0) / e0; if (d < 0) d = -d; if (d > m) m = d } END { printf "%.2e", m }' "$d/series.csv")
+  e2_rows+="| $s | $drift m = $(awk -v d=$drift 'BEGIN{printf "%.4f", d / 0.125e-6}') h | $de |"$'\n'
+done
+# ---- E3 angle and conservation
+e3_rows=""; : > "$O/angle.dat"
+for s in 0.50 0.55 0.60 0.70 0.80 0.90 0.95; do
+  d="$O/shear_$s"; [ -f "$d/series.csv" ] || continue
+  read -r f ang ts < <(ttfreq "$d/series.csv")
+  cons=$(awk -F, 'NR == 2 { a0 = $5; p0 = $6 } NR > 1 { a = ($5 - a0) / a0; p = ($6 - p0) / p0; if (a < 0) a = -a; if (p < 0) p = -p; if (a > A) A = a; if (p > P) P = p } END { printf "%.1e %.1e", A, P }' "$d/series.csv")
+  echo "$s $ang" >> "$O/angle.dat"
+  e3_rows+="| $s | $(printf %.2f "$ang") | ${cons% *} | ${cons#* } |"$'\n'
+done
+: > "$O/freq.dat"; e3f_rows=""
+for g in 250 500 750 1000 1500; do
+  d="$O/freq_$g"; [ -f "$d/series.csv" ] || continue
+  read -r f ang ts < <(ttfreq "$d/series.csv")
+  echo "$g $f" >> "$O/freq.dat"
+  e3f_rows+="| $g | $(printf %.2f "$f") | $(awk -v f=$f -v g=$g 'BEGIN{printf "%.4f", f / g}') | $(printf %.2f "$ang") |"$'\n'
+done
+# ---- E4: parachute at 0.5 ms, energy, recovery, apparent viscosity (flux averaged over 0.2-0.5 ms)
+e4_rows=""
+for c in "poi1_0.55 0.068" "poi1_0.90 0.11" "poi2_0.55 0.27" "poi2_0.90 0.44"; do
+  set -- $c; d="$O/$1"; [ -f "$d/series.csv" ] || continue
+  para=$(awk -F, 'NR > 1 && $2 == 0 && $1 > 0.49e-3 && $1 < 0.51e-3 { print $14 }' "$d/series.csv")
+  para0=$(awk -F, 'NR == 2 { print $14 }' "$d/series.csv")
+  rec=$(awk -F, 'NR == 2 { e0 = $13 } NR > 1 && $2 == 0 { if ($13 > m) m = $13; e = $13 } END { printf "%.2f %.2e", m / e0, e / e0 - 1 }' "$d/series.csv")
+  mu=$(awk -F, 'NR > 1 && $1 >= 0.2e-3 && $1 <= 0.5e-3 { s += $4; n++ } END { printf "%.3f", n ? n / s : 0 }' "$d/flux.csv")
+  e4_rows+="| $1 | $2 | $(printf %.3f "$para0") | $(printf %.3f "$para") | ${rec% *} | ${rec#* } | $mu |"$'\n'
+done
+# ---- E5: time to within 0.1 um of the centre line; sweep: mean migration speed over the first 0.1 s
+e5_rows=""; e5s_rows=""
+for s in 0.55 0.90 1.00; do
+  d="$O/mig_$s"; [ -f "$d/series.csv" ] || continue
+  tc=$(awk -F, 'NR > 1 { d = $4 - 10e-6; if (d < 0) d = -d; if (d < 1e-7 && !t) t = $1; last = $1; dl = d } END { if (t) printf "%.3f", t; else printf "> %.3f (still %.2f um off)", last, 1e6 * dl }' "$d/series.csv")
+  v=$(awk -F, 'NR == 2 { y0 = $4 } NR > 1 && $1 <= 0.1 + 1e-9 { y = $4; t = $1 } END { printf "%.1f", 1e6 * (y - y0) / t }' "$d/series.csv")
+  ang=$(awk -F, 'NR > 1 && $1 > 0.01 && $1 < 0.02 { a = $10 } END { printf "%.1f", a }' "$d/series.csv")
+  e5_rows+="| $s | $tc | $v | $ang |"$'\n'
+  for k in 2.5e-11 5e-11 1e-10; do
+    dk="$O/migk_${s}_$k"; [ $k = 5e-11 ] && dk=$d
+    [ -f "$dk/series.csv" ] || continue
+    vk=$(awk -F, 'NR == 2 { y0 = $4 } NR > 1 && $1 <= 0.1 + 1e-9 { y = $4; t = $1 } END { printf "%.1f", 1e6 * (y - y0) / t }' "$dk/series.csv")
+    e5s_rows+="| $s | $k | $vk |"$'\n'
+  done
+done
+res=""
+if [ -f "$O/migres_0.55_g120/series.csv" ] && [ -f "$O/mig_0.55/series.csv" ]; then
+  y80=$(awk -F, 'NR > 1 && $1 <= 0.05 + 1e-9 { y = $4 } END { printf "%.4f", 1e6 * y }' "$O/mig_0.55/series.csv")
+  y120=$(awk -F, 'NR > 1 && $1 <= 0.05 + 1e-9 { y = $4 } END { printf "%.4f", 1e6 * y }' "$O/migres_0.55_g120/series.csv")
+  res="Resolution check, s* = 0.55: centroid height at t = 0.05 s is $y80 um with 80 points per 10 um and $y120 um with 120 (start 5 um)."
+fi
+
+# ---- figures
+if command -v gnuplot > /dev/null; then
+  frame() { printf "%s/frame_%06d.png" "$1" "$2"; }
+  gnuplot <<GP 2> "$O/gnuplot.log"
+set datafile separator ","
+set terminal pngcairo size 900,600 font ",11"
+set grid
+set output "$F/fig3_energy.png"
+set title "Fig. 3 (top): elastic energy during the area reduction, k_b = 3e-10 J/m, s* = 0.55"
+set xlabel "t (s)"; set ylabel "E (J/m)"
+plot "$O/relax_0.55/relax_energy.csv" using 1:2 with lines lw 2 title "E_l + E_b + Gamma_s"
+set output "$F/fig3_shapes.png"
+set title "Fig. 3 (bottom): rest shapes (lines) and after 2 ms in still plasma (dots)"
+set size ratio -1; set xlabel "x (m)"; set ylabel "y (m)"
+plot "$O/relax_0.55/cells_final.csv" using 3:4 with lines lw 2 title "s* = 0.55", \
+     "$O/relax_0.90/cells_final.csv" using (\$3 + 8e-6):4 with lines lw 2 title "s* = 0.9", \
+     "$O/rest_0.55/cells_final.csv" using (\$3 - 10e-6):(\$4 - 10e-6) with points pt 7 ps 0.5 title "in plasma, 0.55", \
+     "$O/rest_0.90/cells_final.csv" using (\$3 - 2e-6):(\$4 - 10e-6) with points pt 7 ps 0.5 title "in plasma, 0.9"
+set size noratio
+set datafile separator whitespace
+set output "$F/fig5_angle.png"
+set title "Fig. 5 (top): inclination angle at 500 1/s (magnitude; k = 3e-10 J/m)"
+set xlabel "reduced area s*"; set ylabel "angle (deg)"
+plot "$O/angle.dat" using 1:(abs(\$2)) with linespoints lw 2 pt 7 title "rbc_ib.h"
+set output "$F/fig5_frequency.png"
+set title "Fig. 5 (bottom): tank-treading frequency, 23 cP, s* = 0.55, k = 3e-10 J/m"
+set xlabel "shear rate (1/s)"; set ylabel "f (Hz)"
+plot "$O/freq.dat" using 1:2 with linespoints lw 2 pt 7 title "rbc_ib.h"
+set datafile separator ","
+set output "$F/fig10_energy.png"
+set title "Fig. 10: membrane energy, E4 biconcave cell, Hct 0.068; flow stopped at 0.5 ms"
+set xlabel "t (s)"; set ylabel "E (J/m)"
+plot "$O/poi1_0.55/series.csv" using 1:13 every ::1 with lines lw 2 title "E", 5e-4 with impulses notitle
+set output "$F/fig11_migration.png"
+set title "Fig. 11: distance of the centroid from the centre line, 750 1/s, k = 5e-11 J/m"
+set xlabel "t (s)"; set ylabel "|y - H/2| (m)"; set logscale x
+plot for [s in "0.55 0.90 1.00"] "$O/mig_".s."/series.csv" using 1:(abs(\$4 - 10e-6)) every ::1 with lines lw 2 title "s* = ".s
+unset logscale x
+GP
+  for spec in "poi1_0.55 6 s*=0.55,_Hct_0.068" "poi2_0.55 7 s*=0.55,_Hct_0.27" "poi1_0.90 8 s*=0.9,_Hct_0.11" "poi2_0.90 9 s*=0.9,_Hct_0.44"; do
+    set -- $spec
+    [ -f "$(frame $O/$1 1)" ] || continue
+    gnuplot <<GP 2>> "$O/gnuplot.log"
+set terminal pngcairo size 1600,460 font ",11"
+set output "$F/fig$2_poiseuille.png"
+set multiplot layout 1,4 title "Fig. $2: $(echo $3 | tr _ ' '), flow to +x stopped at 0.5 ms: (a) 0.25 ms (b) 0.5 ms (c) 1 ms (d) 10 ms"
+unset border; unset tics; set size ratio -1
+plot "$(frame $O/$1 1)" binary filetype=png with rgbimage notitle
+plot "$(frame $O/$1 2)" binary filetype=png with rgbimage notitle
+plot "$(frame $O/$1 4)" binary filetype=png with rgbimage notitle
+plot "$(frame $O/$1 40)" binary filetype=png with rgbimage notitle
+unset multiplot
+GP
+  done
+fi
+[ -f "$O/shear_0.55/final.png" ] && cp "$O/shear_0.55/final.png" "$F/fig4_biconcave.png"
+[ -f "$O/shear_0.90/final.png" ] && cp "$O/shear_0.90/final.png" "$F/fig4_ellipse.png"
+
+# ---- VALIDATION.md
+cat > VALIDATION.md.tmp <<MD
+# Validation against Pan & Wang (generated by \`make paper\`)
+
+Paper's resolution everywhere: h = 0.125 um (80 points per 10 um), dt = 1 us,
+N = 76, r0 = 2.8 um; rho = 1000 kg/m^3, mu = 1.2e-3 Pa s unless stated.
+Moduli in J/m = the paper's "N m" x 100 (SPEC.md section 3). Reference
+LAPACK. Run time of this \`make paper\`: $(( $(date +%s) - t0 )) s on this 2-core machine.
+Figures: [fig3_energy](figures/fig3_energy.png), [fig3_shapes](figures/fig3_shapes.png),
+[fig4 biconcave](figures/fig4_biconcave.png), [fig4 ellipse](figures/fig4_ellipse.png),
+[fig5 angle](figures/fig5_angle.png), [fig5 frequency](figures/fig5_frequency.png),
+[fig6](figures/fig6_poiseuille.png), [fig7](figures/fig7_poiseuille.png), [fig8](figures/fig8_poiseuille.png),
+[fig9](figures/fig9_poiseuille.png), [fig10](figures/fig10_energy.png), [fig11](figures/fig11_migration.png).
+
+## E1 (section 3.1): rest shapes by area reduction, k_l = k_b = 3e-10 J/m
+
+Paper: biconcave for s* <= 0.8, close to an ellipse above; s* = 0.55 the physiological shape.
+Measured: last biconcave s* = **$last_bic**.
+
+| s* | shape | reduced area 4 pi s/P^2 | energy (J/m) |
+| --- | --- | --- | --- |
+$e1_rows
+k_l = k_b/10 (paper: "the final shape is still circular"): s* = 0.55 gives
+reduced area $(printf %.4f "$(last $O/relaxkl_0.55/series.csv 12 2>/dev/null || echo 0)") ($(shape_class $O/relaxkl_0.55/cells_final.csv 2>/dev/null)), s* = 0.9 gives
+$(printf %.4f "$(last $O/relaxkl_0.90/series.csv 12 2>/dev/null || echo 0)") ($(shape_class $O/relaxkl_0.90/cells_final.csv 2>/dev/null)): circular only for the
+mild reduction; the stated energy prefers a deformed shape to 26 % shorter springs at 0.55.
+
+## E2 (section 3.1): rest shape in still plasma, 20 x 20 um, 2 ms
+
+Paper: the shapes are stable in plasma (Fig. 3, dots).
+
+| s* | max node drift | max energy change |
+| --- | --- | --- |
+$e2_rows
+## E3 (section 3.2): tank-treading in shear, 20 x 20 um
+
+Paper: steady inclination and membrane circulation; area within 0.1 %, perimeter within 0.5 %.
+Angles are negative here because the bottom wall moves to +x (du/dy < 0); the
+paper's Fig. 5 gives magnitudes.
+
+| s* (500 1/s, 30 ms) | angle (deg) | max area change | max perimeter change |
+| --- | --- | --- | --- |
+$e3_rows
+Frequency (23 cP, s* = 0.55, k = 3e-10 J/m; whole turns of node 0 after the angle settles):
+
+| shear rate (1/s) | f (Hz) | f / shear rate | angle (deg) |
+| --- | --- | --- | --- |
+$e3f_rows
+## E4 (section 3.3): Poiseuille flow, Re = rho U_max H/mu = 0.17 (U_max = 2.04 cm/s cell-free), k = 5e-11 J/m
+
+Paper: parachutes in all four cases, less deformed at higher Hct; after the flow
+stops (0.5 ms) the cells return to their rest shapes and the energy to its minimum.
+Parachute measure: depth of the rear concavity along the flow over the cell length
+(rbc_polygon_parachute). Apparent viscosity: plasma flux over the flux with the
+cells at the same -dp/dx, averaged over 0.2-0.5 ms.
+
+| run | Hct | parachute at rest | at 0.5 ms | max E / E_rest | E(10 ms)/E_rest - 1 | mu_app / mu |
+| --- | --- | --- | --- | --- | --- | --- |
+$e4_rows
+## E5 (section 3.4): lateral migration, 750 1/s, centre 5 um above the bottom wall, k = 5e-11 J/m
+
+Paper: biconcave reaches the centre line in about 0.1 s, ellipse in 0.3 s, the
+circle takes more than 1 s; the angle as in E3.
+
+| s* | time to within 0.1 um of the centre line (s) | mean speed over the first 0.1 s (um/s) | angle at 10-20 ms (deg) |
+| --- | --- | --- | --- |
+$e5_rows
+Stiffness sweep (mean migration speed over the first 0.1 s, um/s):
+
+| s* | k (J/m) | speed |
+| --- | --- | --- |
+$e5s_rows
+$res
+MD
+mv VALIDATION.md.tmp VALIDATION.md
+echo "paper: wrote VALIDATION.md and $(ls $F/*.png 2>/dev/null | wc -l) figures in $F/ ($(( $(date +%s) - t0 )) s in all)"
