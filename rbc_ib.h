@@ -177,7 +177,8 @@
     X(RBC_ERROR_NODE_AT_WALL, -7, "a membrane node reached or crossed a wall")   \
     X(RBC_ERROR_MEMBRANE_FOLDED, -8, "a membrane folded on itself")              \
     X(RBC_ERROR_MEMBRANE_SELF_INTERSECTING, -9, "a membrane intersects itself")  \
-    X(RBC_ERROR_NOT_CONVERGED, -10, "an iteration did not converge")
+    X(RBC_ERROR_NOT_CONVERGED, -10, "an iteration did not converge")            \
+    X(RBC_ERROR_FORMAT, -11, "a file is not in the expected format")
 
 typedef enum rbc_result {
 #define RBC__ENUM(name, value, text) name = value,
@@ -398,6 +399,17 @@ RBC_IB_DEF int rbc_write_pvd(const char *path, int count, const double *times, c
 RBC_IB_DEF const char *rbc_series_header(void);
 RBC_IB_DEF int rbc_series_rows(FILE *out, const rbc_sim *sim);
 RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *sim, const char *path, char *message, size_t message_size);
+
+/* ---- checkpoint / restart ---------------------------------------------------
+   The whole state (fluid, cells, time, step, parameters) in a versioned,
+   little-endian binary file with a CRC-32; written via NAME.tmp + rename.
+   A restart recomputes the factorizations (deterministic), so N steps,
+   save, load, N steps gives the same bytes as 2N steps. */
+RBC_IB_DEF int rbc_sim_save(const rbc_sim *sim, const char *path, char *message, size_t message_size);
+/* a truncated, corrupted, wrong-version or wrong-endian file is refused with
+   RBC_ERROR_FORMAT and a message; *out is then NULL */
+RBC_IB_DEF int rbc_sim_load(const char *path, const rbc_allocator *allocator, rbc_sim **out, char *message,
+                            size_t message_size);
 
 #endif /* RBC_IB_H */
 
@@ -1403,18 +1415,30 @@ static void rbc__set_walls(rbc_fluid *f, double *u, double *v)
     }
 }
 
-RBC_IB_DEF int rbc_fluid_project(rbc_fluid *f)
+/* u' = projection of u^n (walls g^{n+1}) into (ou, ov), which may be f->u,
+   f->v; psi stays in f->cwork for rbc__pressure_commit. f->u, f->v are not
+   changed unless they are the output. */
+static int rbc__project_into(rbc_fluid *f, double *ou, double *ov)
 {
     double *psi = f->cwork;
-    const double scale = -f->cfg.density * f->h * f->h / f->cfg.dt;
-    double wsum = 0, mean = 0;
-    int k, J, I, rc;
-    rbc__set_walls(f, f->u, f->v);
-    rbc__apply_div(f, f->u, f->v, psi);
+    int rc;
+    if (ou != f->u) memcpy(ou, f->u, (size_t)f->nnode * sizeof(double));
+    if (ov != f->v) memcpy(ov, f->v, (size_t)f->nnode * sizeof(double));
+    rbc__set_walls(f, ou, ov);
+    rbc__apply_div(f, ou, ov, psi);
     rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__proj_solve_fast(f, psi) : rbc__proj_solve_ref(f, psi);
     if (rc != RBC_SUCCESS) return rc;
-    rbc__grad_op(f, psi, f->u, f->v, 1); /* u' = u~ - B0^T psi */
-    /* pressure, zero mean in the trapezoidal rule of T_2h */
+    rbc__grad_op(f, psi, ou, ov, 1); /* u' = u~ - B0^T psi */
+    return RBC_SUCCESS;
+}
+
+/* p = -(rho h^2/dt) psi, zero mean in the trapezoidal rule of T_2h */
+static void rbc__pressure_commit(rbc_fluid *f)
+{
+    const double *psi = f->cwork;
+    const double scale = -f->cfg.density * f->h * f->h / f->cfg.dt;
+    double wsum = 0, mean = 0;
+    int k, J, I;
     for (J = 0; J < f->ncy; ++J) {
         const double wJ = (J == 0 || J == f->ncy - 1) ? 0.5 : 1.0;
         for (I = 0; I < f->ncx; ++I) {
@@ -1424,7 +1448,13 @@ RBC_IB_DEF int rbc_fluid_project(rbc_fluid *f)
     }
     mean /= wsum;
     for (k = 0; k < f->ncnode; ++k) f->p[k] = scale * (psi[k] - mean);
-    return RBC_SUCCESS;
+}
+
+RBC_IB_DEF int rbc_fluid_project(rbc_fluid *f)
+{
+    int rc = rbc__project_into(f, f->u, f->v);
+    if (rc == RBC_SUCCESS) rbc__pressure_commit(f);
+    return rc;
 }
 
 /* >>advection ------------------------------------------------------------
@@ -1589,11 +1619,12 @@ static void rbc__advect_by(rbc_fluid *f, const double *Vx, const double *Vy, dou
     memcpy(phy + lo, ry + lo, (hi - lo) * sizeof(double));
 }
 
-/* Sub-step count for the field V: Q = ceil(|V|max dt / (cfl_max h)). */
-static int rbc__advect_substeps(rbc_fluid *f, const double *Vx, const double *Vy, int *Q)
+/* Sub-step count for the field V: Q = ceil(|V|max dt / (cfl_max h)), with
+   the statistics in *st for the caller to commit with its step. */
+static int rbc__advect_substeps(rbc_fluid *f, const double *Vx, const double *Vy, int *Q, rbc_fluid_stats *st)
 {
     const int nx = f->nx;
-    double vmax2 = 0, vmax;
+    double vmax2 = 0, vmax, cfl;
     int k;
     for (k = 0; k < f->nnode; ++k) {
         const double s = Vx[k] * Vx[k] + Vy[k] * Vy[k];
@@ -1604,24 +1635,27 @@ static int rbc__advect_substeps(rbc_fluid *f, const double *Vx, const double *Vy
         if (s > vmax2) vmax2 = s;
     }
     vmax = sqrt(vmax2);
-    f->stats.max_speed = vmax;
-    f->stats.cfl = vmax * f->cfg.dt / f->h;
+    cfl = vmax * f->cfg.dt / f->h;
     /* the 1e-12 keeps an exact multiple (CFL 5 at 0.5) from rounding up */
-    *Q = (int)ceil(f->stats.cfl / f->cfg.cfl_max * (1.0 - 1e-12));
+    *Q = (int)ceil(cfl / f->cfg.cfl_max * (1.0 - 1e-12));
     if (*Q < 1) *Q = 1;
     if (*Q > f->cfg.max_substeps)
         return rbc__fail(f, RBC_ERROR_CFL,
                          "advection CFL |V|max dt/h = %g needs %d sub-steps at cfl_max = %g, more than "
                          "max_substeps = %d (|V|max = %g m/s)",
-                         f->stats.cfl, *Q, f->cfg.cfl_max, f->cfg.max_substeps, vmax);
-    f->stats.advection_substeps = *Q;
+                         cfl, *Q, f->cfg.cfl_max, f->cfg.max_substeps, vmax);
+    st->max_speed = vmax;
+    st->cfl = cfl;
+    st->advection_substeps = *Q;
     return RBC_SUCCESS;
 }
 
 RBC_IB_DEF int rbc_fluid_advect(rbc_fluid *f)
 {
-    int Q = 1, rc = rbc__advect_substeps(f, f->u, f->v, &Q);
+    rbc_fluid_stats st;
+    int Q = 1, rc = rbc__advect_substeps(f, f->u, f->v, &Q, &st);
     if (rc != RBC_SUCCESS) return rc;
+    f->stats = st;
     if (f->stats.max_speed > 0.0) rbc__advect_by(f, f->u, f->v, f->u, f->v, Q);
     return RBC_SUCCESS;
 }
@@ -1924,19 +1958,15 @@ static int rbc__diffuse_from(rbc_fluid *f, const double *su, const double *sv)
 
 RBC_IB_DEF int rbc_fluid_diffuse(rbc_fluid *f) { return rbc__diffuse_from(f, f->u, f->v); }
 
-/* (17) and (18) after the projection; u'' stays in work arrays that (18)
-   reads directly. */
-static int rbc__fluid_finish_step(rbc_fluid *f)
+/* (17) on u' = (su, sv) with Q sub-steps, then (18) into f->u, f->v; u''
+   stays in work arrays that (18) reads directly. Cannot fail once Q is
+   known (the factorizations are done), so a step that gets here commits. */
+static int rbc__fluid_finish_from(rbc_fluid *f, const double *su, const double *sv, int Q)
 {
-    const double *su, *sv;
     double *rx, *ry;
-    int rc, Q = 1;
-    rc = rbc__advect_substeps(f, f->u, f->v, &Q);
-    if (rc != RBC_SUCCESS) return rc;
-    su = f->u;
-    sv = f->v;
+    int rc;
     if (f->stats.max_speed > 0.0) {
-        rbc__advect_to(f, f->u, f->v, f->u, f->v, Q, &rx, &ry);
+        rbc__advect_to(f, su, sv, su, sv, Q, &rx, &ry);
         su = rx;
         sv = ry;
     }
@@ -1947,14 +1977,20 @@ static int rbc__fluid_finish_step(rbc_fluid *f)
     return RBC_SUCCESS;
 }
 
+/* One step, transactional: u' goes to work arrays, and every check (CFL,
+   non-finite values) is made before the state changes, so a failed step
+   leaves the fluid as it was. */
 RBC_IB_DEF int rbc_fluid_step(rbc_fluid *f)
 {
-    int rc;
+    rbc_fluid_stats st;
+    int rc, Q = 1;
     if (!f) return RBC_ERROR_INVALID_ARGUMENT;
     f->msg[0] = 0;
-    rc = rbc_fluid_project(f);
-    if (rc != RBC_SUCCESS) return rc;
-    return rbc__fluid_finish_step(f);
+    if ((rc = rbc__project_into(f, f->w[4], f->w[5])) != RBC_SUCCESS) return rc;
+    if ((rc = rbc__advect_substeps(f, f->w[4], f->w[5], &Q, &st)) != RBC_SUCCESS) return rc;
+    f->stats = st;
+    rbc__pressure_commit(f);
+    return rbc__fluid_finish_from(f, f->w[4], f->w[5], Q);
 }
 
 /* >>fluid_api ------------------------------------------------------------ */
@@ -2664,7 +2700,9 @@ static void rbc__ib_weights(const rbc_fluid *f, double X, double Y, rbc__ibw *w)
         for (k = 0; k < 4; ++k) w->wy[k] /= sum;
 }
 
-static void rbc__ib_interp(const rbc_fluid *f, const rbc__ibw *w, double *U, double *V)
+/* (U, V) = sum h^2 (u, v) D_h at the node with weights w */
+static void rbc__ib_interp(const rbc_fluid *f, const double *u, const double *v, const rbc__ibw *w, double *U,
+                           double *V)
 {
     double su = 0, sv = 0;
     int a, b;
@@ -2677,8 +2715,8 @@ static void rbc__ib_interp(const rbc_fluid *f, const rbc__ibw *w, double *U, dou
             size_t k;
             if (i >= f->nx) i -= f->nx;
             k = (size_t)j * f->nx + i;
-            ru += w->wx[b] * f->u[k];
-            rv += w->wx[b] * f->v[k];
+            ru += w->wx[b] * u[k];
+            rv += w->wx[b] * v[k];
         }
         su += w->wy[a] * ru;
         sv += w->wy[a] * rv;
@@ -2731,6 +2769,9 @@ typedef struct rbc__cell {
     rbc_membrane m;
     double *x, *y, *fx, *fy; /* nodes and their forces                  */
     double *ux, *uy;         /* node velocities (11) of the last step    */
+    double *xn, *yn, *fxn, *fyn, *uxn, *uyn; /* the step's proposal, committed
+                                                only when every check passed */
+    rbc_energy energy_n;
     rbc__ibw *w;             /* kernel weights at the current positions: those
                                 of the last spread, reused by the next
                                 interpolation (the nodes have not moved) */
@@ -2863,7 +2904,7 @@ RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *s, const rbc_membrane *m, const double 
     c = &s->cells[s->ncell];
     memset(c, 0, sizeof *c);
     c->m = *m;
-    c->x = rbc__alloc_doubles(&s->mem, 6 * (size_t)n);
+    c->x = rbc__alloc_doubles(&s->mem, 12 * (size_t)n);
     c->w = (rbc__ibw *)rbc__alloc(&s->mem, sizeof(rbc__ibw) * (size_t)n);
     if (!c->x || !c->w) {
         rbc__cell_free(&s->mem, c);
@@ -2874,6 +2915,12 @@ RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *s, const rbc_membrane *m, const double 
     c->fy = c->x + 3 * n;
     c->ux = c->x + 4 * n;
     c->uy = c->x + 5 * n;
+    c->xn = c->x + 6 * n;
+    c->yn = c->x + 7 * n;
+    c->fxn = c->x + 8 * n;
+    c->fyn = c->x + 9 * n;
+    c->uxn = c->x + 10 * n;
+    c->uyn = c->x + 11 * n;
     memcpy(c->x, x, sizeof(double) * (size_t)n);
     memcpy(c->y, y, sizeof(double) * (size_t)n);
     rbc__membrane_terms(&c->m, c->x, c->y, NULL, NULL, &c->state.energy,
@@ -2885,66 +2932,75 @@ RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *s, const rbc_membrane *m, const double 
     return RBC_SUCCESS;
 }
 
+/* The step is transactional: u' goes to work arrays, the nodes' new
+   positions and forces to each cell's proposal arrays, and all checks
+   (CFL and non-finite velocity, nodes at the walls, folds, crossings) are
+   made before anything is committed. A failed step returns its own code
+   and leaves the simulation at the last good state (ready to be saved). */
 RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
 {
     rbc_fluid *f;
-    double dt, H;
-    int ci, i, rc;
+    rbc_fluid_stats fst;
+    double dt, H, *up, *vp;
+    int ci, i, rc, Q = 1;
     if (!s) return RBC_ERROR_INVALID_ARGUMENT;
     f = s->fluid;
     dt = f->cfg.dt;
     H = f->cfg.height;
+    up = f->w[4];
+    vp = f->w[5];
     s->msg[0] = 0;
-    /* 1. (16) */
-    if ((rc = rbc_fluid_project(f)) != RBC_SUCCESS) {
-        rbc__format(s->msg, sizeof s->msg, "%s", f->msg);
+    /* 1. (16) into (up, vp), checked */
+    if ((rc = rbc__project_into(f, up, vp)) != RBC_SUCCESS || (rc = rbc__advect_substeps(f, up, vp, &Q, &fst)) != RBC_SUCCESS) {
+        rbc__format(s->msg, sizeof s->msg, "step %ld: %s", s->nstep + 1, f->msg);
         return rc;
     }
-    /* 2. (11)-(12), then (20) and (8) */
-    for (ci = 0; ci < s->ncell; ++ci) {
-        rbc__cell *c = &s->cells[ci];
-        for (i = 0; i < c->m.nodes; ++i) {
-            double U, V;
-            if (!c->spread) rbc__ib_weights(f, c->x[i], c->y[i], &c->w[i]);
-            rbc__ib_interp(f, &c->w[i], &U, &V);
-            c->ux[i] = U;
-            c->uy[i] = V;
-            c->fx[i] = c->x[i] + dt * U; /* new positions, kept here until all are valid */
-            c->fy[i] = c->y[i] + dt * V;
-            if (!(c->fy[i] > 0 && c->fy[i] < H) || !rbc__isfinite(c->fx[i])) {
-                rbc__format(s->msg, sizeof s->msg,
-                            "step %ld: node %d of cell %d would move to (%g, %g) m, at or past a wall (0 < y < %g m)",
-                            s->nstep + 1, i, ci, c->fx[i], c->fy[i], H);
-                return RBC_ERROR_NODE_AT_WALL;
-            }
-        }
-    }
+    /* 2. (11)-(12) and (20) into the proposals, checked */
     for (ci = 0; ci < s->ncell; ++ci) {
         rbc__cell *c = &s->cells[ci];
         int bad = -1;
-        memcpy(c->x, c->fx, sizeof(double) * (size_t)c->m.nodes);
-        memcpy(c->y, c->fy, sizeof(double) * (size_t)c->m.nodes);
-        rc = rbc__membrane_terms(&c->m, c->x, c->y, c->fx, c->fy, &c->state.energy,
+        for (i = 0; i < c->m.nodes; ++i) {
+            rbc__ibw w;
+            const rbc__ibw *wp = &c->w[i];
+            if (!c->spread) {
+                rbc__ib_weights(f, c->x[i], c->y[i], &w);
+                wp = &w;
+            }
+            rbc__ib_interp(f, up, vp, wp, &c->uxn[i], &c->uyn[i]); /* u' (11) */
+            c->xn[i] = c->x[i] + dt * c->uxn[i];
+            c->yn[i] = c->y[i] + dt * c->uyn[i];
+            if (!(c->yn[i] > 0 && c->yn[i] < H) || !rbc__isfinite(c->xn[i])) {
+                rbc__format(s->msg, sizeof s->msg,
+                            "step %ld: node %d of cell %d would move to (%g, %g) m, at or past a wall (0 < y < %g m)",
+                            s->nstep + 1, i, ci, c->xn[i], c->yn[i], H);
+                return RBC_ERROR_NODE_AT_WALL;
+            }
+        }
+        rc = rbc__membrane_terms(&c->m, c->xn, c->yn, c->fxn, c->fyn, &c->energy_n,
                                  RBC__TERM_STRETCH | RBC__TERM_BEND | RBC__TERM_AREA, &bad);
         if (rc != RBC_SUCCESS) {
             rbc__format(s->msg, sizeof s->msg, "step %ld: cell %d folded at node %d", s->nstep + 1, ci, bad);
             return rc;
         }
         if (s->cfg.check_every > 0 && (s->nstep + 1) % s->cfg.check_every == 0 &&
-            (rc = rbc_polygon_check(c->m.nodes, c->x, c->y)) != RBC_SUCCESS) {
+            (rc = rbc_polygon_check(c->m.nodes, c->xn, c->yn)) != RBC_SUCCESS) {
             rbc__format(s->msg, sizeof s->msg, "step %ld: cell %d: %s", s->nstep + 1, ci, rbc_result_string(rc));
             return rc;
         }
-        rbc__cell_update_state(c);
     }
-    /* the force field holds only the IB force: clear last step's patches */
+    /* every check passed: commit. Clear the last step's force patches, */
     for (ci = 0; ci < s->ncell; ++ci) {
         rbc__cell *c = &s->cells[ci];
         if (c->spread)
             for (i = 0; i < c->m.nodes; ++i) rbc__ib_zero_patch(f, c->w[i].i0, c->w[i].j0);
     }
+    /* move the nodes, spread (8) the forces at the new positions, */
     for (ci = 0; ci < s->ncell; ++ci) {
         rbc__cell *c = &s->cells[ci];
+        const size_t nn = (size_t)c->m.nodes;
+        memcpy(c->x, c->xn, 6 * nn * sizeof(double)); /* x, y, fx, fy, ux, uy */
+        c->state.energy = c->energy_n;
+        rbc__cell_update_state(c);
         for (i = 0; i < c->m.nodes; ++i) {
             rbc__ib_weights(f, c->x[i], c->y[i], &c->w[i]);
             rbc__ib_spread(f, &c->w[i], c->fx[i], c->fy[i]);
@@ -2952,7 +3008,9 @@ RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
         c->spread = 1;
     }
     /* 3.-4. (17), (18) */
-    if ((rc = rbc__fluid_finish_step(f)) != RBC_SUCCESS) {
+    f->stats = fst;
+    rbc__pressure_commit(f);
+    if ((rc = rbc__fluid_finish_from(f, up, vp, Q)) != RBC_SUCCESS) {
         rbc__format(s->msg, sizeof s->msg, "%s", f->msg);
         return rc;
     }
@@ -3639,6 +3697,326 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
         for (k = 0; k < s->cells[ci].m.nodes; ++k)
             rbc__out_printf(&o, "%d,%d,%.17g,%.17g\n", ci, k, s->cells[ci].x[k], s->cells[ci].y[k]);
     return rbc__out_close(&o, msg, n);
+}
+
+/* >>checkpoint ---------------------------------------------------------------
+   File: "RBCIBCKP" | u32 version | u32 byte-order mark 0x01020304 |
+         u64 payload bytes | payload | u32 CRC-32 (zlib) of the payload.
+   All integers little-endian, written byte by byte; doubles as their IEEE
+   bit patterns (u64); ints as i64. */
+#define RBC__CKP_VERSION 1u
+
+typedef struct rbc__buf {
+    unsigned char *p;
+    size_t n, cap, pos;
+    int bad;
+    const rbc__mem *mem;
+} rbc__buf;
+
+static void rbc__put_u64(rbc__buf *b, unsigned long long v)
+{
+    int k;
+    if (b->bad) return;
+    if (b->n + 8 > b->cap) {
+        size_t cap = b->cap ? 2 * b->cap : 4096;
+        unsigned char *q;
+        while (cap < b->n + 8) cap *= 2;
+        q = (unsigned char *)rbc__alloc(b->mem, cap);
+        if (!q) {
+            b->bad = 1;
+            return;
+        }
+        if (b->n) memcpy(q, b->p, b->n);
+        rbc__free(b->mem, b->p);
+        b->p = q;
+        b->cap = cap;
+    }
+    for (k = 0; k < 8; ++k) b->p[b->n++] = (unsigned char)(v >> (8 * k));
+}
+
+static void rbc__put_d(rbc__buf *b, double d)
+{
+    unsigned long long v;
+    memcpy(&v, &d, 8);
+    rbc__put_u64(b, v);
+}
+
+static void rbc__put_i(rbc__buf *b, long long i) { rbc__put_u64(b, (unsigned long long)i); }
+
+static void rbc__put_arr(rbc__buf *b, const double *a, size_t n)
+{
+    size_t k;
+    for (k = 0; k < n; ++k) rbc__put_d(b, a[k]);
+}
+
+static unsigned long long rbc__get_u64(rbc__buf *b)
+{
+    unsigned long long v = 0;
+    int k;
+    if (b->bad || b->pos + 8 > b->n) {
+        b->bad = 1;
+        return 0;
+    }
+    for (k = 0; k < 8; ++k) v |= (unsigned long long)b->p[b->pos++] << (8 * k);
+    return v;
+}
+
+static double rbc__get_d(rbc__buf *b)
+{
+    const unsigned long long v = rbc__get_u64(b);
+    double d;
+    memcpy(&d, &v, 8);
+    return d;
+}
+
+static long long rbc__get_i(rbc__buf *b) { return (long long)rbc__get_u64(b); }
+
+static void rbc__get_arr(rbc__buf *b, double *a, size_t n)
+{
+    size_t k;
+    for (k = 0; k < n && !b->bad; ++k) a[k] = rbc__get_d(b);
+}
+
+static void rbc__put_fluid_config(rbc__buf *b, const rbc_fluid_config *c)
+{
+    rbc__put_d(b, c->length), rbc__put_d(b, c->height), rbc__put_i(b, c->nx), rbc__put_i(b, c->ny);
+    rbc__put_d(b, c->density), rbc__put_d(b, c->viscosity), rbc__put_d(b, c->dt);
+    rbc__put_d(b, c->wall_speed_bottom), rbc__put_d(b, c->wall_speed_top);
+    rbc__put_d(b, c->body_force_x), rbc__put_d(b, c->body_force_y);
+    rbc__put_i(b, c->solver), rbc__put_d(b, c->cfl_max), rbc__put_i(b, c->max_substeps);
+}
+
+static void rbc__get_fluid_config(rbc__buf *b, rbc_fluid_config *c)
+{
+    *c = rbc_fluid_config_init();
+    c->length = rbc__get_d(b), c->height = rbc__get_d(b);
+    c->nx = (int)rbc__get_i(b), c->ny = (int)rbc__get_i(b);
+    c->density = rbc__get_d(b), c->viscosity = rbc__get_d(b), c->dt = rbc__get_d(b);
+    c->wall_speed_bottom = rbc__get_d(b), c->wall_speed_top = rbc__get_d(b);
+    c->body_force_x = rbc__get_d(b), c->body_force_y = rbc__get_d(b);
+    c->solver = (int)rbc__get_i(b), c->cfl_max = rbc__get_d(b), c->max_substeps = (int)rbc__get_i(b);
+}
+
+static void rbc__put_membrane(rbc__buf *b, const rbc_membrane *m)
+{
+    rbc__put_i(b, m->nodes), rbc__put_d(b, m->radius), rbc__put_d(b, m->kl), rbc__put_d(b, m->kb);
+    rbc__put_d(b, m->ks), rbc__put_d(b, m->l0), rbc__put_d(b, m->area_rest);
+}
+
+static void rbc__get_membrane(rbc__buf *b, rbc_membrane *m)
+{
+    m->nodes = (int)rbc__get_i(b), m->radius = rbc__get_d(b), m->kl = rbc__get_d(b), m->kb = rbc__get_d(b);
+    m->ks = rbc__get_d(b), m->l0 = rbc__get_d(b), m->area_rest = rbc__get_d(b);
+}
+
+RBC_IB_DEF int rbc_sim_save(const rbc_sim *s, const char *path, char *msg, size_t n)
+{
+    rbc__buf b;
+    unsigned char head[24], tail[4];
+    const rbc_fluid *f;
+    rbc__out o;
+    uLong crc;
+    int ci, i, rc;
+    if (!s || !path) return RBC_ERROR_INVALID_ARGUMENT;
+    f = s->fluid;
+    memset(&b, 0, sizeof b);
+    b.mem = &s->mem;
+    rbc__put_fluid_config(&b, &f->cfg);
+    rbc__put_d(&b, f->t), rbc__put_i(&b, f->nstep);
+    rbc__put_i(&b, f->stats.advection_substeps), rbc__put_d(&b, f->stats.cfl), rbc__put_d(&b, f->stats.max_speed);
+    rbc__put_arr(&b, f->u, (size_t)f->nnode), rbc__put_arr(&b, f->v, (size_t)f->nnode);
+    rbc__put_arr(&b, f->p, (size_t)f->ncnode);
+    rbc__put_arr(&b, f->fx, (size_t)f->nnode), rbc__put_arr(&b, f->fy, (size_t)f->nnode);
+    rbc__put_i(&b, s->cfg.check_every), rbc__put_i(&b, s->nstep), rbc__put_i(&b, s->ncell);
+    for (ci = 0; ci < s->ncell; ++ci) {
+        const rbc__cell *c = &s->cells[ci];
+        const size_t nn = (size_t)c->m.nodes;
+        rbc__put_membrane(&b, &c->m);
+        rbc__put_arr(&b, c->x, 6 * nn); /* x, y, fx, fy, ux, uy */
+        rbc__put_i(&b, c->spread); /* the kernel weights follow from x, y */
+        rbc__put_arr(&b, &c->state.measures.area, 6);
+        rbc__put_d(&b, c->state.energy.stretch), rbc__put_d(&b, c->state.energy.bend);
+        rbc__put_d(&b, c->state.energy.area), rbc__put_d(&b, c->state.energy.total);
+        rbc__put_d(&b, c->state.marker_deg), rbc__put_d(&b, c->marker_prev);
+    }
+    if (b.bad) {
+        rbc__free(&s->mem, b.p);
+        rbc__format(msg, n, "rbc_sim_save: out of memory");
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    memcpy(head, "RBCIBCKP", 8);
+    for (i = 0; i < 4; ++i) head[8 + i] = (unsigned char)(RBC__CKP_VERSION >> (8 * i));
+    for (i = 0; i < 4; ++i) head[12 + i] = (unsigned char)(0x01020304u >> (8 * i));
+    for (i = 0; i < 8; ++i) head[16 + i] = (unsigned char)((unsigned long long)b.n >> (8 * i));
+    crc = crc32(crc32(0L, Z_NULL, 0), b.p, (uInt)b.n);
+    for (i = 0; i < 4; ++i) tail[i] = (unsigned char)(crc >> (8 * i));
+    if ((rc = rbc__out_open(&o, path, 1, msg, n)) == RBC_SUCCESS) {
+        rbc__out_write(&o, head, sizeof head);
+        rbc__out_write(&o, b.p, b.n);
+        rbc__out_write(&o, tail, sizeof tail);
+        rc = rbc__out_close(&o, msg, n);
+    }
+    rbc__free(&s->mem, b.p);
+    return rc;
+}
+
+RBC_IB_DEF int rbc_sim_load(const char *path, const rbc_allocator *allocator, rbc_sim **out, char *msg, size_t n)
+{
+    rbc__mem mem;
+    rbc__buf b;
+    unsigned char head[24], tail[4];
+    unsigned long long len = 0, mark = 0, ver = 0;
+    unsigned long crc_file = 0;
+    rbc_sim_config cfg;
+    rbc_sim *s = NULL;
+    rbc_fluid *f;
+    FILE *fp;
+    long long ncell, ci;
+    int i, rc = RBC_ERROR_FORMAT;
+    if (!out || !path) return RBC_ERROR_INVALID_ARGUMENT;
+    *out = NULL;
+    memset(&mem, 0, sizeof mem);
+    if (allocator && allocator->alloc && allocator->free) mem.a = *allocator;
+    memset(&b, 0, sizeof b);
+    b.mem = &mem;
+    fp = fopen(path, "rb");
+    if (!fp) {
+        rbc__format(msg, n, "rbc_sim_load: cannot open '%s': %s", path, strerror(errno));
+        return RBC_ERROR_IO;
+    }
+    if (fread(head, 1, sizeof head, fp) != sizeof head || memcmp(head, "RBCIBCKP", 8) != 0) {
+        fclose(fp);
+        rbc__format(msg, n, "rbc_sim_load: '%s' is not an rbc_ib checkpoint (bad or short header)", path);
+        return RBC_ERROR_FORMAT;
+    }
+    for (i = 0; i < 4; ++i) ver |= (unsigned long long)head[8 + i] << (8 * i);
+    for (i = 0; i < 4; ++i) mark |= (unsigned long long)head[12 + i] << (8 * i);
+    for (i = 0; i < 8; ++i) len |= (unsigned long long)head[16 + i] << (8 * i);
+    if (mark != 0x01020304u) {
+        fclose(fp);
+        rbc__format(msg, n, "rbc_sim_load: '%s': byte-order mark 0x%08llx: written with the other byte order", path, mark);
+        return RBC_ERROR_FORMAT;
+    }
+    if (ver != RBC__CKP_VERSION) {
+        fclose(fp);
+        rbc__format(msg, n, "rbc_sim_load: '%s': format version %llu, this library reads version %u", path, ver,
+                    RBC__CKP_VERSION);
+        return RBC_ERROR_FORMAT;
+    }
+    if (len > ((unsigned long long)1 << 40)) {
+        fclose(fp);
+        rbc__format(msg, n, "rbc_sim_load: '%s': payload of %llu bytes is not plausible", path, len);
+        return RBC_ERROR_FORMAT;
+    }
+    b.n = (size_t)len;
+    b.p = (unsigned char *)rbc__alloc(&mem, b.n ? b.n : 1);
+    if (!b.p) {
+        fclose(fp);
+        rbc__format(msg, n, "rbc_sim_load: out of memory for %llu bytes", len);
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    if (fread(b.p, 1, b.n, fp) != b.n || fread(tail, 1, 4, fp) != 4) {
+        fclose(fp);
+        rbc__free(&mem, b.p);
+        rbc__format(msg, n, "rbc_sim_load: '%s' is truncated (payload of %llu bytes announced)", path, len);
+        return RBC_ERROR_FORMAT;
+    }
+    fclose(fp);
+    for (i = 0; i < 4; ++i) crc_file |= (unsigned long)tail[i] << (8 * i);
+    if (crc_file != (unsigned long)crc32(crc32(0L, Z_NULL, 0), b.p, (uInt)b.n)) {
+        rbc__free(&mem, b.p);
+        rbc__format(msg, n, "rbc_sim_load: '%s': CRC-32 mismatch, the file is corrupted", path);
+        return RBC_ERROR_FORMAT;
+    }
+    cfg = rbc_sim_config_init();
+    rbc__get_fluid_config(&b, &cfg.fluid);
+    if (b.bad) {
+        rbc__free(&mem, b.p);
+        rbc__format(msg, n, "rbc_sim_load: '%s': truncated configuration", path);
+        return RBC_ERROR_FORMAT;
+    }
+    /* rbc_sim_create validates every parameter (a corrupted one is refused
+       there); the state arrays are then read with bounds checks */
+    if ((rc = rbc_sim_create(&cfg, allocator, &s, msg, n)) != RBC_SUCCESS) {
+        rbc__free(&mem, b.p);
+        return rc;
+    }
+    f = s->fluid;
+    f->t = rbc__get_d(&b);
+    f->nstep = (long)rbc__get_i(&b);
+    f->stats.advection_substeps = (int)rbc__get_i(&b), f->stats.cfl = rbc__get_d(&b), f->stats.max_speed = rbc__get_d(&b);
+    rbc__get_arr(&b, f->u, (size_t)f->nnode), rbc__get_arr(&b, f->v, (size_t)f->nnode);
+    rbc__get_arr(&b, f->p, (size_t)f->ncnode);
+    rbc__get_arr(&b, f->fx, (size_t)f->nnode), rbc__get_arr(&b, f->fy, (size_t)f->nnode);
+    s->cfg.check_every = (int)rbc__get_i(&b);
+    s->nstep = (long)rbc__get_i(&b);
+    ncell = rbc__get_i(&b);
+    if (s->cfg.check_every < 0) b.bad = 1;
+    if (b.bad || ncell < 0 || ncell > 1000000) {
+        rc = RBC_ERROR_FORMAT;
+        rbc__format(msg, n, "rbc_sim_load: '%s': bad cell count", path);
+        goto fail;
+    }
+    for (ci = 0; ci < ncell; ++ci) {
+        rbc_membrane m;
+        rbc__cell *c;
+        size_t nn;
+        double *xy;
+        rbc__get_membrane(&b, &m);
+        if (b.bad || m.nodes < 3 || (size_t)m.nodes > (b.n - b.pos) / 8) {
+            rc = RBC_ERROR_FORMAT;
+            rbc__format(msg, n, "rbc_sim_load: '%s': cell %lld is truncated or has %d nodes", path, ci, m.nodes);
+            goto fail;
+        }
+        nn = (size_t)m.nodes;
+        xy = (double *)rbc__alloc(&mem, sizeof(double) * 6 * nn);
+        if (!xy) {
+            rc = RBC_ERROR_OUT_OF_MEMORY;
+            rbc__format(msg, n, "rbc_sim_load: out of memory");
+            goto fail;
+        }
+        rbc__get_arr(&b, xy, 6 * nn);
+        if (b.bad) {
+            rbc__free(&mem, xy);
+            rc = RBC_ERROR_FORMAT;
+            rbc__format(msg, n, "rbc_sim_load: '%s': cell %lld is truncated", path, ci);
+            goto fail;
+        }
+        /* rbc_sim_add_cell validates the membrane and the nodes */
+        if ((rc = rbc_sim_add_cell(s, &m, xy, xy + nn, NULL)) != RBC_SUCCESS) {
+            rbc__format(msg, n, "rbc_sim_load: '%s': cell %lld: %s", path, ci, s->msg);
+            rbc__free(&mem, xy);
+            goto fail;
+        }
+        c = &s->cells[s->ncell - 1];
+        memcpy(c->x, xy, sizeof(double) * 6 * nn);
+        rbc__free(&mem, xy);
+        c->spread = rbc__get_i(&b) != 0;
+        /* the weights of the last spread: a function of the positions, so
+           recomputed (bit-identical) rather than trusted from the file */
+        for (i = 0; i < m.nodes; ++i) rbc__ib_weights(f, c->x[i], c->y[i], &c->w[i]);
+        rbc__get_arr(&b, &c->state.measures.area, 6);
+        c->state.energy.stretch = rbc__get_d(&b), c->state.energy.bend = rbc__get_d(&b);
+        c->state.energy.area = rbc__get_d(&b), c->state.energy.total = rbc__get_d(&b);
+        c->state.marker_deg = rbc__get_d(&b), c->marker_prev = rbc__get_d(&b);
+        if (b.bad) {
+            rc = RBC_ERROR_FORMAT;
+            rbc__format(msg, n, "rbc_sim_load: '%s': cell %lld is truncated or corrupt", path, ci);
+            goto fail;
+        }
+    }
+    if (b.pos != b.n) {
+        rc = RBC_ERROR_FORMAT;
+        rbc__format(msg, n, "rbc_sim_load: '%s': %lu bytes left over", path, (unsigned long)(b.n - b.pos));
+        goto fail;
+    }
+    rbc__free(&mem, b.p);
+    *out = s;
+    return RBC_SUCCESS;
+fail:
+    rbc__free(&mem, b.p);
+    rbc_sim_destroy(s);
+    return rc;
 }
 
 #if defined(__clang__)

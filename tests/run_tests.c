@@ -13,6 +13,8 @@ int test_failures = 0;
 #include "test_cell.c"
 #include "test_io.c"
 #include "test_paper.c"
+#include "test_ckp.c"
+#include "test_blowup.c"
 
 static const test_case all_tests[] = {
     FFT_TESTS
@@ -20,6 +22,8 @@ static const test_case all_tests[] = {
     CELL_TESTS
     IO_TESTS
     PAPER_TESTS
+    CKP_TESTS
+    BLOWUP_TESTS
 };
 
 int main(int argc, char **argv)

@@ -133,7 +133,7 @@ static void test_ib_kernel(void)
         rbc__ibw w;
         double U, V;
         rbc__ib_weights(f, X[k], Y[k], &w);
-        rbc__ib_interp(f, &w, &U, &V);
+        rbc__ib_interp(f, f->u, f->v, &w, &U, &V);
         lhs += U * FX[k] + V * FY[k];
         scale += fabs(U * FX[k]) + fabs(V * FY[k]);
     }

@@ -1,0 +1,148 @@
+/* Checkpoint and restart: exact, and robust against bad files. */
+
+static rbc_sim *ckp_sim(void)
+{
+    rbc_sim_config c = rbc_sim_config_init();
+    rbc_relax_config rc = rbc_relax_config_init(0.9);
+    rbc_sim *s = NULL;
+    double x[24], y[24], px[24], py[24];
+    char msg[512];
+    c.fluid.nx = c.fluid.ny = 40;
+    c.fluid.length = c.fluid.height = 10e-6;
+    c.fluid.wall_speed_bottom = 4e-3;
+    c.fluid.wall_speed_top = -4e-3;
+    c.fluid.body_force_x = 1e5;
+    rc.membrane = rbc_membrane_init(24, 1.5e-6, 2e-11, 0.9); /* soft: stable at h = 0.25 um */
+    if (rbc_relax(&rc, x, y, NULL, NULL, 0, NULL, msg, sizeof msg) != RBC_SUCCESS) return NULL;
+    if (rbc_sim_create(&c, NULL, &s, msg, sizeof msg) != RBC_SUCCESS) return NULL;
+    rbc_polygon_place(24, x, y, 9.5e-6, 5e-6, 30.0, px, py); /* across the periodic edge */
+    if (rbc_sim_add_cell(s, &rc.membrane, px, py, NULL) != RBC_SUCCESS) return NULL;
+    return s;
+}
+
+static int read_file(const char *path, unsigned char **data, long *size)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp) return -1;
+    fseek(fp, 0, SEEK_END);
+    *size = ftell(fp);
+    fseek(fp, 0, SEEK_SET);
+    *data = (unsigned char *)malloc((size_t)*size);
+    if (fread(*data, 1, (size_t)*size, fp) != (size_t)*size) return fclose(fp), -1;
+    fclose(fp);
+    return 0;
+}
+
+static void write_file(const char *path, const unsigned char *data, long size)
+{
+    FILE *fp = fopen(path, "wb");
+    fwrite(data, 1, (size_t)size, fp);
+    fclose(fp);
+}
+
+/* 2N steps in one go and N + save + load + N give the same bytes: the
+   checkpoint of the end state and the series rows are identical. */
+static void test_restart_exact(void)
+{
+    rbc_sim *a = ckp_sim(), *b = ckp_sim(), *c = NULL;
+    char msg[512];
+    unsigned char *da = NULL, *dc = NULL;
+    long sa = 0, sc = 0;
+    FILE *ra = tmpfile(), *rc_ = tmpfile();
+    int k;
+    if (!a || !b || !ra || !rc_) {
+        CHECK(0, "set-up");
+        return;
+    }
+    for (k = 0; k < 40; ++k)
+        if (rbc_sim_step(a) != RBC_SUCCESS) {
+            CHECK(0, "%s", rbc_sim_message(a));
+            return;
+        }
+    rbc_series_rows(ra, a);
+    for (k = 0; k < 20; ++k)
+        if (rbc_sim_step(b) != RBC_SUCCESS) {
+            CHECK(0, "%s", rbc_sim_message(b));
+            return;
+        }
+    CHECK(rbc_sim_save(b, "build/ckp_mid.bin", msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+    rbc_sim_destroy(b);
+    CHECK(rbc_sim_load("build/ckp_mid.bin", NULL, &c, msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+    if (!c) return;
+    for (k = 0; k < 20; ++k)
+        if (rbc_sim_step(c) != RBC_SUCCESS) {
+            CHECK(0, "%s", rbc_sim_message(c));
+            return;
+        }
+    rbc_series_rows(rc_, c);
+    CHECK(rbc_sim_save(a, "build/ckp_a.bin", msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+    CHECK(rbc_sim_save(c, "build/ckp_c.bin", msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+    CHECK(read_file("build/ckp_a.bin", &da, &sa) == 0 && read_file("build/ckp_c.bin", &dc, &sc) == 0, "read back");
+    NOTE("checkpoint of 40 steps: %ld bytes; restarted run %s", sa, sa == sc && !memcmp(da, dc, (size_t)sa) ? "identical" : "DIFFERS");
+    CHECK(sa == sc && memcmp(da, dc, (size_t)sa) == 0, "state after 2N steps differs from N + restart + N");
+    {
+        char la[4096], lc[4096];
+        rewind(ra);
+        rewind(rc_);
+        CHECK(fgets(la, sizeof la, ra) && fgets(lc, sizeof lc, rc_) && strcmp(la, lc) == 0, "series rows differ");
+    }
+    fclose(ra);
+    fclose(rc_);
+    free(da);
+    free(dc);
+    rbc_sim_destroy(a);
+    rbc_sim_destroy(c);
+}
+
+/* A truncated, bit-flipped, wrong-version or wrong-endian checkpoint is
+   refused with a message, never a crash or a half-loaded simulation. */
+static void test_restart_bad_files(void)
+{
+    rbc_sim *s = ckp_sim(), *o;
+    unsigned char *d = NULL, *e;
+    long n = 0, cut;
+    char msg[512];
+    int rc, k, refused = 0, trials = 0;
+    if (!s) return;
+    rbc_sim_step(s);
+    CHECK(rbc_sim_save(s, "build/ckp_good.bin", msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+    rbc_sim_destroy(s);
+    CHECK(read_file("build/ckp_good.bin", &d, &n) == 0, "read");
+    e = (unsigned char *)malloc((size_t)n);
+    for (cut = 0; cut < n; cut += n / 37 + 1) { /* truncations */
+        write_file("build/ckp_bad.bin", d, cut);
+        o = (rbc_sim *)1;
+        rc = rbc_sim_load("build/ckp_bad.bin", NULL, &o, msg, sizeof msg);
+        ++trials;
+        refused += rc == RBC_ERROR_FORMAT && o == NULL;
+    }
+    for (k = 0; k < 200; ++k) { /* single bit flips anywhere */
+        memcpy(e, d, (size_t)n);
+        e[(k * 7919L) % n] ^= (unsigned char)(1u << (k % 8));
+        write_file("build/ckp_bad.bin", e, n);
+        o = (rbc_sim *)1;
+        rc = rbc_sim_load("build/ckp_bad.bin", NULL, &o, msg, sizeof msg);
+        ++trials;
+        refused += rc != RBC_SUCCESS && o == NULL;
+    }
+    NOTE("%d of %d damaged checkpoints refused", refused, trials);
+    CHECK(refused == trials, "a damaged checkpoint was accepted");
+    memcpy(e, d, (size_t)n);
+    e[8] = 2; /* version 2 */
+    write_file("build/ckp_bad.bin", e, n);
+    rc = rbc_sim_load("build/ckp_bad.bin", NULL, &o, msg, sizeof msg);
+    CHECK(rc == RBC_ERROR_FORMAT && strstr(msg, "version"), "wrong version: %s", msg);
+    memcpy(e, d, (size_t)n);
+    e[12] = 1, e[13] = 2, e[14] = 3, e[15] = 4; /* big-endian byte-order mark */
+    write_file("build/ckp_bad.bin", e, n);
+    rc = rbc_sim_load("build/ckp_bad.bin", NULL, &o, msg, sizeof msg);
+    CHECK(rc == RBC_ERROR_FORMAT && strstr(msg, "byte order"), "wrong endian: %s", msg);
+    rc = rbc_sim_load("build/no_such_checkpoint.bin", NULL, &o, msg, sizeof msg);
+    CHECK(rc == RBC_ERROR_IO && o == NULL, "missing file: %d", rc);
+    free(d);
+    free(e);
+}
+
+#define CKP_TESTS                                                                    \
+    {"checkpoint: 2N steps == N + restart + N, bit for bit", test_restart_exact},   \
+    {"checkpoint: truncated, flipped, version, endian refused", test_restart_bad_files},
