@@ -17,7 +17,7 @@ B       := build
 # the benchmark is built for this machine: vectorized for its CPU
 BENCH_CFLAGS ?= -O3 -march=native
 
-.PHONY: all test test-openblas test-io test-run-keys validate paper demo bench deps compile-check cc-lines clean
+.PHONY: all test test-openblas test-io test-run-keys test-asan validate paper demo bench deps compile-check cc-lines clean
 
 all: $(B)/run_tests $(B)/fluid_channel $(B)/rbc_bench $(B)/rbc_run
 
@@ -36,7 +36,7 @@ deps: | $(B)
 	  echo "error: cannot build with zlib. Debian/Ubuntu: apt-get install zlib1g-dev"; exit 1; }
 
 $(B)/run_tests: tests/run_tests.c tests/test.h tests/*.c rbc_ib.h | deps $(B)
-	$(CC) -std=c99 $(CFLAGS) $(WARN) -o $@ tests/run_tests.c $(LIBS)
+	$(CC) -std=c99 $(CFLAGS) $(WARN) -o $@ tests/run_tests.c $(LIBS) -lpthread
 
 $(B)/fluid_channel: examples/fluid_channel.c rbc_ib.h | deps $(B)
 	$(CC) $(CFLAGS) $(WARN) -I. -o $@ $< $(LIBS)
@@ -59,6 +59,17 @@ compile-check: | deps $(B)
 	  $$c -x c++ $(WARN) -Werror -O2 -o $(B)/cc_cxx tests/compile_check.c $(LIBS) && $(B)/cc_cxx >/dev/null \
 	    && echo "compile-check: ok   $$(basename $$c) (C++)" || { echo "compile-check: FAIL $$c (C++)"; exit 1; }; \
 	done
+	@for c in $(COMPILERS_C); do \
+	  $$c -std=c11 $(WARN) -Werror -O2 -o $(B)/cc_c11 tests/compile_check.c $(LIBS) && \
+	  $$c -std=c99 $(WARN) -Werror -O2 -DRBC_IB_STATIC -o $(B)/cc_static tests/compile_check.c $(LIBS) && \
+	  $$c -std=c99 $(WARN) -Werror -O2 -o $(B)/cc_2tu tests/two_tu_a.c tests/two_tu_b.c $(LIBS) && $(B)/cc_2tu >/dev/null \
+	    && echo "compile-check: ok   $$(basename $$c) -std=c11, RBC_IB_STATIC, two translation units" \
+	    || { echo "compile-check: FAIL $$c c11/static/two TUs"; exit 1; }; \
+	done
+	@for c in $(COMPILERS_CXX); do \
+	  $$c -x c++ $(WARN) -Werror -O2 -o $(B)/cc_2tu_cxx tests/two_tu_a.c tests/two_tu_b.c $(LIBS) && $(B)/cc_2tu_cxx >/dev/null \
+	    && echo "compile-check: ok   $$(basename $$c) two translation units (C++)" || { echo "compile-check: FAIL $$c two TUs (C++)"; exit 1; }; \
+	done
 
 cc-lines:
 	@bash tests/cc_lines.sh
@@ -68,7 +79,7 @@ cc-lines:
 OPENBLAS_DIR ?= $(firstword $(wildcard /usr/lib/x86_64-linux-gnu/openblas-pthread /usr/lib/aarch64-linux-gnu/openblas-pthread))
 test-openblas: | $(B)
 	@if [ -n "$(OPENBLAS_DIR)" ] && [ -e "$(OPENBLAS_DIR)/libopenblas.so" ]; then \
-	  $(CC) -std=c99 $(CFLAGS) $(WARN) -o $(B)/run_tests_openblas tests/run_tests.c \
+	  $(CC) -std=c99 $(CFLAGS) $(WARN) -lpthread -o $(B)/run_tests_openblas tests/run_tests.c \
 	    -L$(OPENBLAS_DIR) -Wl,-rpath,$(OPENBLAS_DIR) -lopenblas -lz -lm && \
 	  $(B)/run_tests_openblas > $(B)/openblas.log 2>&1; rc=$$?; \
 	  echo "openblas: $$(tail -n 1 $(B)/openblas.log) (linked from $(OPENBLAS_DIR))"; \
@@ -87,7 +98,15 @@ test-io: $(B)/io_fixture
 test-run-keys: $(B)/rbc_run
 	@bash tests/run_keys.sh $(B)/rbc_run
 
-test: compile-check cc-lines test-openblas test-io test-run-keys $(B)/run_tests
+# the unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer included)
+test-asan: | deps $(B)
+	@$(CC) -std=c99 -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined $(WARN) \
+	  -o $(B)/run_tests_asan tests/run_tests.c $(LIBS) -lpthread
+	@ASAN_OPTIONS=detect_leaks=1 $(B)/run_tests_asan --unit > $(B)/asan.log 2>&1; rc=$$?; \
+	  echo "asan+ubsan: $$(tail -n 1 $(B)/asan.log) (unit tests; log in $(B)/asan.log)"; \
+	  [ $$rc -eq 0 ] && ! grep -q "runtime error" $(B)/asan.log || { grep -E "ERROR|runtime error|FAIL" $(B)/asan.log | head -20; exit 1; }
+
+test: compile-check cc-lines test-openblas test-io test-run-keys test-asan $(B)/run_tests
 	@$(B)/run_tests
 
 # long validations (not timed tests): E3 in full, ~1.5 min

@@ -257,6 +257,7 @@ RBC_IB_DEF double rbc_fluid_h(const rbc_fluid *fluid);
 RBC_IB_DEF double rbc_fluid_time(const rbc_fluid *fluid);
 RBC_IB_DEF long rbc_fluid_steps(const rbc_fluid *fluid);
 RBC_IB_DEF rbc_fluid_stats rbc_fluid_stats_get(const rbc_fluid *fluid);
+RBC_IB_DEF rbc_fluid_config rbc_fluid_config_get(const rbc_fluid *fluid); /* incl. the current wall speeds and force */
 RBC_IB_DEF const char *rbc_fluid_message(const rbc_fluid *fluid);
 
 /* ---- membrane (paper 2.1, 3.1) ------------------------------------------
@@ -2198,6 +2199,7 @@ RBC_IB_DEF double rbc_fluid_h(const rbc_fluid *f) { return f->h; }
 RBC_IB_DEF double rbc_fluid_time(const rbc_fluid *f) { return f->t; }
 RBC_IB_DEF long rbc_fluid_steps(const rbc_fluid *f) { return f->nstep; }
 RBC_IB_DEF rbc_fluid_stats rbc_fluid_stats_get(const rbc_fluid *f) { return f->stats; }
+RBC_IB_DEF rbc_fluid_config rbc_fluid_config_get(const rbc_fluid *f) { return f->cfg; }
 RBC_IB_DEF const char *rbc_fluid_message(const rbc_fluid *f) { return f ? f->msg : "fluid is NULL"; }
 
 /* >>membrane ---------------------------------------------------------------

@@ -15,6 +15,7 @@ int test_failures = 0;
 #include "test_paper.c"
 #include "test_ckp.c"
 #include "test_blowup.c"
+#include "test_robust.c"
 
 static const test_case all_tests[] = {
     FFT_TESTS
@@ -24,15 +25,21 @@ static const test_case all_tests[] = {
     PAPER_TESTS
     CKP_TESTS
     BLOWUP_TESTS
+    ROBUST_TESTS
 };
+
+/* the long physics runs (E1-E4 at the paper's grid, periodicity) */
+static int is_long(const char *name) { return name[0] == 'E' || strstr(name, "periodic") != NULL; }
 
 int main(int argc, char **argv)
 {
     const int n = (int)(sizeof all_tests / sizeof all_tests[0]);
+    const int unit = argc > 1 && !strcmp(argv[1], "--unit"); /* skip the long runs (sanitizer builds) */
     int i, passed = 0, failed = 0;
     for (i = 0; i < n; ++i) {
         clock_t c0;
-        if (argc > 1 && !strstr(all_tests[i].name, argv[1])) continue;
+        if (unit && is_long(all_tests[i].name)) continue;
+        if (argc > 1 && !unit && !strstr(all_tests[i].name, argv[1])) continue;
         test_failures = 0;
         printf("%s\n", all_tests[i].name);
         fflush(stdout);

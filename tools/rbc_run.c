@@ -30,9 +30,9 @@
 #include <time.h>
 
 typedef struct params {
-    char casename[32], out[1024];
+    char casename[32], out[1024], restart[1024];
     double t_end, dt, width, height, shear_rate, mu, rho, s_star, kl, kb, ks, radius, y0, dpdx, re, t_stop, stop_center;
-    int grid, nodes, cells, every, vtk, png, png_width, check;
+    int grid, nodes, cells, every, vtk, png, png_width, check, checkpoint_every;
 } params;
 
 typedef struct key {
@@ -48,6 +48,8 @@ typedef struct key {
 static const key keys[] = {
     {"case", "", "relax | rest | shear | poiseuille | migrate (E1..E5)", 2, offsetof(params, casename), 0, 0, 0},
     {"out", "", "output directory (created if missing)", 2, offsetof(params, out), 0, 0, 0},
+    {"restart", "", "continue from this checkpoint file (its fluid, cells and time); 'none': start afresh", 2,
+     offsetof(params, restart), 0, 0, 0},
     KD(t_end, "s", 0, 100, 1, "simulated time"),
     KD(dt, "s", 0, 1e-3, 1, "time step"),
     KI(grid, "1/(10 um)", 8, 4000, "grid points per 10 um (h = 10 um / grid)"),
@@ -73,6 +75,7 @@ static const key keys[] = {
     KI(png, "0/1", 0, 1, "write PNG pictures at every output"),
     KI(png_width, "px", 120, 8000, "width of the pictures"),
     KI(check, "0/1", 0, 1, "1: validate the keys and the cell placement (as circles), then exit"),
+    KI(checkpoint_every, "steps", 0, 100000000, "write out/checkpoint.ckp every so many steps; 0: never"),
 };
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 
@@ -81,6 +84,7 @@ static void defaults(params *p, const char *c)
     memset(p, 0, sizeof *p);
     snprintf(p->casename, sizeof p->casename, "%s", c);
     snprintf(p->out, sizeof p->out, "out/%s", c);
+    snprintf(p->restart, sizeof p->restart, "none");
     p->dt = 1e-6;
     p->grid = 80;
     p->width = 20e-6;
@@ -195,7 +199,9 @@ static int set_key(params *p, const kv *e)
     }
     if (keys[k].kind == 2) {
         char *dst = (char *)p + keys[k].off;
-        const size_t cap = !strcmp(keys[k].name, "case") ? sizeof p->casename : sizeof p->out;
+        const size_t cap = !strcmp(keys[k].name, "case") ? sizeof p->casename
+                           : !strcmp(keys[k].name, "out")  ? sizeof p->out
+                                                           : sizeof p->restart;
         if (!*e->val || strlen(e->val) >= cap) {
             fprintf(stderr, "rbc_run: %s: %s='%s': empty or too long\n", e->where, e->key, e->val);
             return -1;
@@ -358,6 +364,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "rbc_run: out=%s: cannot create the directory: %s\n", p.out, strerror(errno));
         return 1;
     }
+    if (strcmp(p.restart, "none") != 0) {
+        if (rbc_sim_load(p.restart, NULL, &sim, msg, sizeof msg) != RBC_SUCCESS)
+            return fprintf(stderr, "rbc_run: restart=%s: %s\n", p.restart, msg), 2;
+        p.cells = rbc_sim_cell_count(sim);
+        fprintf(stderr, "rbc_run: restart from %s at t = %g s (%d cells); the case keys for the set-up are ignored\n",
+                p.restart, rbc_sim_time(sim), p.cells);
+        goto run;
+    }
     fprintf(stderr, "rbc_run: case=%s, rest shape s*=%g (N=%d, r0=%g m, kl=%g, kb=%g, ks=%g J/m)...\n", casename, p.s_star,
             p.nodes, p.radius, p.kl, p.kb, p.ks);
     {
@@ -396,9 +410,11 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+run:
     {
-        /* relax: the rest shape alone, written once at t = 0 */
-        const long nsteps = strcmp(casename, "relax") ? (long)floor(p.t_end / p.dt + 0.5) : 0;
+        /* relax: the rest shape alone, written once at t = 0; a restart runs
+           from its time to t_end */
+        const long nsteps = strcmp(casename, "relax") ? (long)floor((p.t_end - rbc_sim_time(sim)) / p.dt + 0.5) : 0;
         char **vtifiles = NULL, **vtpfiles = NULL;
         double *times = NULL, t0 = wall_s(), tlast = t0, A0[1000], P0[1000], dA[1000], dP[1000];
         int nout = 0, cap = 0, stopped = 0;
@@ -416,12 +432,13 @@ int main(int argc, char **argv)
         {
             /* the cell-free discrete flux at this -dp/dx: the nodal parabola
                (exact for the 5-point Laplacian) plus the Couette part */
-            const double hh = p.height / sc.fluid.ny;
+            const rbc_fluid_config fc = rbc_fluid_config_get(rbc_sim_fluid(sim));
+            const double hh = fc.height / fc.ny;
             q0 = 0;
-            for (k = 0; k <= sc.fluid.ny; ++k) {
-                const double yy = k * hh, w = (k == 0 || k == sc.fluid.ny) ? 0.5 : 1.0;
-                q0 += w * hh * (p.dpdx * yy * (p.height - yy) / (2 * p.mu) +
-                                sc.fluid.wall_speed_bottom + (sc.fluid.wall_speed_top - sc.fluid.wall_speed_bottom) * yy / p.height);
+            for (k = 0; k <= fc.ny; ++k) {
+                const double yy = k * hh, w = (k == 0 || k == fc.ny) ? 0.5 : 1.0;
+                q0 += w * hh * (fc.body_force_x * yy * (fc.height - yy) / (2 * fc.viscosity) + fc.wall_speed_bottom +
+                                (fc.wall_speed_top - fc.wall_speed_bottom) * yy / fc.height);
             }
         }
         snprintf(path, sizeof path, "%s/flux.csv", p.out);
@@ -445,9 +462,21 @@ int main(int argc, char **argv)
                     fprintf(stderr, "rbc_run: flow stopped at t = %g s\n", rbc_sim_time(sim));
                 }
                 if ((rc = rbc_sim_step(sim)) != RBC_SUCCESS) {
+                    /* the step is transactional: the state is the last good one */
+                    char ck[2048];
                     fclose(series);
+                    snprintf(ck, sizeof ck, "%s/last_good.ckp", p.out);
                     fprintf(stderr, "rbc_run: %s: %s (data so far in %s)\n", rbc_result_string(rc), rbc_sim_message(sim), spath);
+                    if (rbc_sim_save(sim, ck, msg, sizeof msg) == RBC_SUCCESS)
+                        fprintf(stderr, "rbc_run: the last good state (t = %g s) is in %s (restart=%s)\n", rbc_sim_time(sim), ck, ck);
+                    else
+                        fprintf(stderr, "rbc_run: could not save the last good state: %s\n", msg);
                     return 1;
+                }
+                if (p.checkpoint_every > 0 && step % p.checkpoint_every == 0) {
+                    char ck[2048];
+                    snprintf(ck, sizeof ck, "%s/checkpoint.ckp", p.out);
+                    if (rbc_sim_save(sim, ck, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "rbc_run: %s\n", msg), 1;
                 }
                 for (k = 0; k < p.cells && k < 1000; ++k) {
                     rbc_cell_state st;

@@ -1,0 +1,123 @@
+/* No global state: two simulations in two threads give the same bytes as one
+   after the other. Allocation failure at every point of create + add-cell +
+   step is an out-of-memory result that leaks nothing. */
+#include <pthread.h>
+
+typedef struct thread_job {
+    rbc_sim *s;
+    int steps, rc;
+} thread_job;
+
+static void *thread_run(void *arg)
+{
+    thread_job *j = (thread_job *)arg;
+    int k;
+    j->rc = RBC_SUCCESS;
+    for (k = 0; k < j->steps && j->rc == RBC_SUCCESS; ++k) j->rc = rbc_sim_step(j->s);
+    return NULL;
+}
+
+static void test_threads(void)
+{
+    thread_job a, b;
+    pthread_t ta, tb;
+    rbc_sim *seq = ckp_sim();
+    char msg[512];
+    int k;
+    a.s = ckp_sim();
+    b.s = ckp_sim();
+    if (!a.s || !b.s || !seq) {
+        CHECK(0, "set-up");
+        return;
+    }
+    rbc_fluid_set_wall_speeds(rbc_sim_fluid(b.s), -2e-3, 3e-3); /* a different run in the other thread */
+    a.steps = b.steps = 40;
+    CHECK(pthread_create(&ta, NULL, thread_run, &a) == 0 && pthread_create(&tb, NULL, thread_run, &b) == 0, "threads");
+    pthread_join(ta, NULL);
+    pthread_join(tb, NULL);
+    CHECK(a.rc == RBC_SUCCESS && b.rc == RBC_SUCCESS, "threaded steps failed: %d %d", a.rc, b.rc);
+    for (k = 0; k < 40; ++k) rbc_sim_step(seq);
+    CHECK(rbc_sim_save(a.s, "build/thr_a.ckp", msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+    CHECK(rbc_sim_save(seq, "build/thr_seq.ckp", msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+    CHECK(file_equal("build/thr_a.ckp", "build/thr_seq.ckp"), "the threaded run differs from the sequential one");
+    NOTE("two threads x 40 steps: state identical to the sequential run");
+    rbc_sim_destroy(a.s);
+    rbc_sim_destroy(b.s);
+    rbc_sim_destroy(seq);
+}
+
+typedef struct fail_alloc {
+    long count, fail_at, live;
+} fail_alloc;
+
+static void *fa_alloc(size_t size, void *user)
+{
+    fail_alloc *f = (fail_alloc *)user;
+    void *p;
+    if (++f->count == f->fail_at) return NULL;
+    p = malloc(size);
+    if (p) ++f->live;
+    return p;
+}
+
+static void fa_free(void *p, void *user)
+{
+    if (p) --((fail_alloc *)user)->live;
+    free(p);
+}
+
+/* create + add a cell + 2 steps + destroy with the allocator; returns the
+   first failing result code */
+static int oom_trial(fail_alloc *fa, const double *x, const double *y, const rbc_membrane *m)
+{
+    rbc_allocator al;
+    rbc_sim_config c = rbc_sim_config_init();
+    rbc_sim *s = NULL;
+    char msg[512];
+    int rc, k;
+    al.alloc = fa_alloc;
+    al.free = fa_free;
+    al.user = fa;
+    c.fluid.nx = c.fluid.ny = 20;
+    c.fluid.length = c.fluid.height = 10e-6;
+    c.fluid.wall_speed_bottom = 1e-3;
+    rc = rbc_sim_create(&c, &al, &s, msg, sizeof msg);
+    if (rc == RBC_SUCCESS) rc = rbc_sim_add_cell(s, m, x, y, NULL);
+    if (rc == RBC_SUCCESS) rc = rbc_sim_add_cell(s, m, x, y, NULL); /* grows nothing new: same capacity */
+    for (k = 0; k < 2 && rc == RBC_SUCCESS; ++k) rc = rbc_sim_step(s);
+    rbc_sim_destroy(s);
+    return rc;
+}
+
+static void test_out_of_memory(void)
+{
+    rbc_membrane m = rbc_membrane_init(16, 1.5e-6, 1e-11, 1.0);
+    double x[16], y[16];
+    fail_alloc fa;
+    long k, total, bad = 0;
+    int i, rc;
+    for (i = 0; i < 16; ++i) {
+        x[i] = 5e-6 + 1.5e-6 * cos(2 * RBC__PI * i / 16);
+        y[i] = 5e-6 + 1.5e-6 * sin(2 * RBC__PI * i / 16);
+    }
+    memset(&fa, 0, sizeof fa);
+    fa.fail_at = -1;
+    rc = oom_trial(&fa, x, y, &m);
+    CHECK(rc == RBC_SUCCESS && fa.live == 0, "clean run: rc %d, %ld blocks left", rc, fa.live);
+    total = fa.count;
+    for (k = 1; k <= total; ++k) {
+        memset(&fa, 0, sizeof fa);
+        fa.fail_at = k;
+        rc = oom_trial(&fa, x, y, &m);
+        if (rc != RBC_ERROR_OUT_OF_MEMORY || fa.live != 0) {
+            ++bad;
+            CHECK(0, "allocation %ld of %ld failing: rc %s, %ld blocks leaked", k, total, rbc_result_string(rc), fa.live);
+        }
+    }
+    NOTE("%ld allocations in create + 2 cells + 2 steps; each failing in turn gives out-of-memory and leaks nothing (%ld bad)",
+         total, bad);
+}
+
+#define ROBUST_TESTS                                                                   \
+    {"threads: two simulations in two threads == sequential", test_threads},         \
+    {"memory: every allocation failing in turn is out-of-memory, no leak", test_out_of_memory},
