@@ -17,7 +17,7 @@ B       := build
 # the benchmark is built for this machine: vectorized for its CPU
 BENCH_CFLAGS ?= -O3 -march=native
 
-.PHONY: all test test-openblas test-io test-run-keys test-asan validate paper demo bench deps compile-check cc-lines clean
+.PHONY: all test test-openblas test-io test-run-keys test-asan fuzz validate paper demo bench deps compile-check cc-lines clean
 
 all: $(B)/run_tests $(B)/fluid_channel $(B)/rbc_bench $(B)/rbc_run
 
@@ -97,6 +97,22 @@ test-io: $(B)/io_fixture
 
 test-run-keys: $(B)/rbc_run
 	@bash tests/run_keys.sh $(B)/rbc_run
+
+# libFuzzer harnesses (clang): the checkpoint loader and rbc_run's key parser,
+# each for FUZZ_SECONDS from the committed seed corpus (copied: it stays clean)
+FUZZ_SECONDS ?= 30
+FUZZ_FLAGS := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+fuzz: | deps $(B)
+	clang $(FUZZ_FLAGS) -o $(B)/fuzz_checkpoint tests/fuzz_checkpoint.c $(LIBS)
+	clang $(FUZZ_FLAGS) -o $(B)/fuzz_keys tests/fuzz_keys.c -lm
+	@for f in checkpoint:ckp keys:keys; do \
+	  name=$${f%%:*}; dir=$${f#*:}; rm -rf $(B)/corpus_$$dir; cp -r tests/fuzz/$$dir $(B)/corpus_$$dir; \
+	  $(B)/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -close_fd_mask=3 -print_final_stats=1 -artifact_prefix=$(B)/ $(B)/corpus_$$dir \
+	    > $(B)/fuzz_$$name.log 2>&1; rc=$$?; \
+	  echo "fuzz $$name: $$(grep -E 'stat::number_of_executed_units' $(B)/fuzz_$$name.log | awk '{print $$2}') runs in $(FUZZ_SECONDS) s, \
+	    $$(grep -oE 'cov: [0-9]+' $(B)/fuzz_$$name.log | tail -1), rc $$rc"; \
+	  [ $$rc -eq 0 ] || { tail -40 $(B)/fuzz_$$name.log; exit 1; }; \
+	done
 
 # the unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer included)
 test-asan: | deps $(B)

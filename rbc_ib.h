@@ -1637,14 +1637,17 @@ static int rbc__advect_substeps(rbc_fluid *f, const double *Vx, const double *Vy
     }
     vmax = sqrt(vmax2);
     cfl = vmax * f->cfg.dt / f->h;
-    /* the 1e-12 keeps an exact multiple (CFL 5 at 0.5) from rounding up */
-    *Q = (int)ceil(cfl / f->cfg.cfl_max * (1.0 - 1e-12));
-    if (*Q < 1) *Q = 1;
-    if (*Q > f->cfg.max_substeps)
-        return rbc__fail(f, RBC_ERROR_CFL,
-                         "advection CFL |V|max dt/h = %g needs %d sub-steps at cfl_max = %g, more than "
-                         "max_substeps = %d (|V|max = %g m/s)",
-                         cfl, *Q, f->cfg.cfl_max, f->cfg.max_substeps, vmax);
+    {
+        /* the 1e-12 keeps an exact multiple (CFL 5 at 0.5) from rounding up;
+           compared as a double, so a huge speed cannot overflow the int */
+        const double qd = ceil(cfl / f->cfg.cfl_max * (1.0 - 1e-12));
+        if (qd > f->cfg.max_substeps)
+            return rbc__fail(f, RBC_ERROR_CFL,
+                             "advection CFL |V|max dt/h = %g needs %.0f sub-steps at cfl_max = %g, more than "
+                             "max_substeps = %d (|V|max = %g m/s)",
+                             cfl, qd, f->cfg.cfl_max, f->cfg.max_substeps, vmax);
+        *Q = qd < 1 ? 1 : (int)qd;
+    }
     st->max_speed = vmax;
     st->cfl = cfl;
     st->advection_substeps = *Q;
@@ -2676,14 +2679,16 @@ typedef struct rbc__ibw {
 
 static void rbc__ib_weights(const rbc_fluid *f, double X, double Y, rbc__ibw *w)
 {
-    const double h = f->h;
-    const double xs = X / h, ys = Y / h, fxl = floor(xs), fyl = floor(ys);
+    const double h = f->h, L = f->cfg.length;
+    const double Xw = fmod(X, L) + (X < 0 ? L : 0); /* periodic: into [0, L), exact */
+    const double xs = Xw / h, ys = Y / h, fxl = floor(xs), fyl = floor(ys);
     const double tx = 0.5 * RBC__PI * (1.0 + xs - fxl), ty = 0.5 * RBC__PI * (1.0 + ys - fyl);
     const double cx = cos(tx), sx = sin(tx), cy = cos(ty), sy = sin(ty);
     double sum = 0;
     int k;
-    w->i0 = (int)(((long)fxl - 1) % f->nx);
+    w->i0 = (int)fxl - 1; /* in [-1, nx] */
     if (w->i0 < 0) w->i0 += f->nx;
+    if (w->i0 >= f->nx) w->i0 -= f->nx;
     w->j0 = (int)fyl - 1;
     w->wx[0] = 0.25 * (1 + cx);
     w->wx[1] = 0.25 * (1 + sx);
@@ -2877,8 +2882,10 @@ RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *s, const rbc_membrane *m, const double 
     if ((rc = rbc__check_membrane(m, s->msg, sizeof s->msg)) != RBC_SUCCESS) return rc;
     n = m->nodes;
     for (i = 0; i < n; ++i) {
-        if (!rbc__isfinite(x[i]) || !rbc__isfinite(y[i])) {
-            rbc__format(s->msg, sizeof s->msg, "rbc_sim_add_cell: node %d of the new cell is not finite", i);
+        if (!rbc__isfinite(x[i]) || !rbc__isfinite(y[i]) || fabs(x[i]) > 1e6 * s->fluid->cfg.length) {
+            rbc__format(s->msg, sizeof s->msg,
+                        "rbc_sim_add_cell: node %d of the new cell at x = %g m is not finite or more than 1e6 periods away",
+                        i, x[i]);
             return RBC_ERROR_INVALID_ARGUMENT;
         }
         if (!(y[i] > 0 && y[i] < H)) {
@@ -3905,10 +3912,21 @@ RBC_IB_DEF int rbc_sim_load(const char *path, const rbc_allocator *allocator, rb
                     RBC__CKP_VERSION);
         return RBC_ERROR_FORMAT;
     }
-    if (len > ((unsigned long long)1 << 40)) {
-        fclose(fp);
-        rbc__format(msg, n, "rbc_sim_load: '%s': payload of %llu bytes is not plausible", path, len);
-        return RBC_ERROR_FORMAT;
+    {
+        /* the announced payload must be what the file holds: checked before
+           any allocation, so a damaged length cannot ask for terabytes */
+        long size;
+        if (fseek(fp, 0, SEEK_END) != 0 || (size = ftell(fp)) < 0 || fseek(fp, 24, SEEK_SET) != 0) {
+            fclose(fp);
+            rbc__format(msg, n, "rbc_sim_load: '%s': cannot determine the file size", path);
+            return RBC_ERROR_IO;
+        }
+        if (len != (unsigned long long)size - 28u || size < 28) {
+            fclose(fp);
+            rbc__format(msg, n, "rbc_sim_load: '%s' is truncated or padded: %ld bytes for a payload of %llu", path, size,
+                        len);
+            return RBC_ERROR_FORMAT;
+        }
     }
     b.n = (size_t)len;
     b.p = (unsigned char *)rbc__alloc(&mem, b.n ? b.n : 1);
