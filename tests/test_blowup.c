@@ -37,6 +37,17 @@ static void blowup_case(const char *name, int kind, int expect)
         c->y[2] = c->y[1] + 1e-7;
         c->spread = 0; /* positions edited by hand: the cached kernel weights are stale */
     }
+    if (kind == 4) { /* a figure eight: no sharp turn (not a fold), but the springs cross */
+        rbc__cell *c = &s->cells[0];
+        const double cx = c->state.measures.cx, cy = c->state.measures.cy;
+        for (k = 0; k < c->m.nodes; ++k) {
+            const double t = 2 * RBC__PI * k / c->m.nodes;
+            c->x[k] = cx + 1.5e-6 * sin(t);
+            c->y[k] = cy + 1.0e-6 * sin(t) * cos(t);
+        }
+        c->spread = 0;
+        s->cfg.check_every = 1;
+    }
     CHECK(rbc_sim_save(s, "build/blow_before.ckp", msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
     rc = rbc_sim_step(s);
     NOTE("%s: %s -- %s", name, rbc_result_string(rc), rbc_sim_message(s));
@@ -52,6 +63,7 @@ static void test_blowups(void)
     blowup_case("CFL past max_substeps", 1, RBC_ERROR_CFL);
     blowup_case("node driven into the wall", 2, RBC_ERROR_NODE_AT_WALL);
     blowup_case("folded membrane", 3, RBC_ERROR_MEMBRANE_FOLDED);
+    blowup_case("self-intersecting membrane", 4, RBC_ERROR_MEMBRANE_SELF_INTERSECTING);
 }
 
 #define BLOWUP_TESTS {"blow-ups: own result code, last good state kept", test_blowups},

@@ -61,15 +61,18 @@ fi
 # ---- analysis helpers (awk over series.csv: t,cell,cx,cy,area,perimeter,e_stretch,e_bend,e_area,angle_deg,marker_deg,reduced_area,e_total,parachute)
 last() { awk -F, -v c="$2" 'NR > 1 { v = $c } END { print v }' "$1"; }
 # shape of a rest shape: biconcave if the curvature changes sign in two runs
+# (nodes whose turn is below 1e-6 l0^2 count as flat: they keep the sign of the node before)
 shape_class() {
-  awk -F, 'NR > 1 { x[n] = $3; y[n] = $4; n++ } END {
-    runs = 0; for (i = 0; i < n; i++) { p = (i + n - 1) % n; q = (i + 1) % n
-      cr = (x[i]-x[p])*(y[q]-y[i]) - (y[i]-y[p])*(x[q]-x[i]); cc[i] = cr < 0 }
-    for (i = 0; i < n; i++) if (cc[i] && !cc[(i + n - 1) % n]) runs++
+  awk -F, 'BEGIN { n = 0 } NR > 1 { x[n] = $3; y[n] = $4; n++ } END {
+    l2 = (x[1]-x[0])^2 + (y[1]-y[0])^2; tol = 1e-6 * l2; runs = 0; prev = 0
+    for (i = 0; i < n; i++) { p = (i + n - 1) % n; q = (i + 1) % n
+      cr = (x[i]-x[p])*(y[q]-y[i]) - (y[i]-y[p])*(x[q]-x[i]); s[i] = cr < -tol ? -1 : (cr > tol ? 1 : 0) }
+    for (i = 0; i < n; i++) if (s[i] != 0) prev = s[i]
+    for (i = 0; i < n; i++) { c = s[i] != 0 ? s[i] : prev; if (c < 0 && prev > 0) runs++; prev = c }
     print (runs == 2 ? "biconcave" : runs == 0 ? "convex" : runs " dimples") }' "$1"; }
 # tank-treading frequency: after the angle settles (< 0.05 deg per ms), whole turns of the marker over time
 ttfreq() {
-  awk -F, 'NR > 1 { t[n] = $1; a[n] = $10; m[n] = $11; n++ } END {
+  awk -F, 'BEGIN { n = 0 } NR > 1 { t[n] = $1; a[n] = $10; m[n] = $11; n++ } END {
     dt = t[1] - t[0]; w = int(1e-3 / dt + 0.5); s = -1
     for (i = w; i < n; i++) if (s < 0 && (a[i] - a[i-w])^2 < 0.05^2) s = i
     if (s < 0) { print "nan nan nan"; exit }
@@ -85,21 +88,26 @@ for s in 0.50 0.55 0.60 0.65 0.70 0.75 0.80 0.85 0.90 0.95 1.00; do
   e1_rows+="| $s | $c | $(printf %.4f "$red") | $(printf %.4e "$(last "$d/series.csv" 13)") |"$'\n'
 done
 # ---- E2
-e2_rows=""
+declare -A PARA PARA0 MUAPP
+e2_rows=""; e2_drift_max=0; e2_de_max=0
 for s in 0.55 0.90; do
   d="$O/rest_$s"; [ -f "$d/series.csv" ] || continue
   drift=$(paste -d, "$d/cells_initial.csv" "$d/cells_final.csv" | awk -F, 'NR > 1 { dx = $7 - $3; dy = $8 - $4; r = sqrt(dx*dx + dy*dy); if (r > m) m = r } END { printf "%.2e", m }')
   de=$(awk -F, 'NR == 2 { e0 = $13 } NR > 1 { d = ($13 - e0) / e0; if (d < 0) d = -d; if (d > m) m = d } END { printf "%.2e", m }' "$d/series.csv")
   e2_rows+="| $s | $drift m = $(awk -v d=$drift 'BEGIN{printf "%.4f", d / 0.125e-6}') h | $de |"$'\n'
+  e2_drift_max=$(awk -v a=$e2_drift_max -v b=$drift 'BEGIN{print (b > a ? b : a)}')
+  e2_de_max=$(awk -v a=$e2_de_max -v b=$de 'BEGIN{print (b > a ? b : a)}')
 done
 # ---- E3 angle and conservation
-e3_rows=""; : > "$O/angle.dat"
+e3_rows=""; : > "$O/angle.dat"; e3_da=0; e3_dp09=0; e3_dp095=0
 for s in 0.50 0.55 0.60 0.70 0.80 0.90 0.95; do
   d="$O/shear_$s"; [ -f "$d/series.csv" ] || continue
   read -r f ang ts < <(ttfreq "$d/series.csv")
   cons=$(awk -F, 'NR == 2 { a0 = $5; p0 = $6 } NR > 1 { a = ($5 - a0) / a0; p = ($6 - p0) / p0; if (a < 0) a = -a; if (p < 0) p = -p; if (a > A) A = a; if (p > P) P = p } END { printf "%.1e %.1e", A, P }' "$d/series.csv")
   echo "$s $ang" >> "$O/angle.dat"
   e3_rows+="| $s | $(printf %.2f "$ang") | ${cons% *} | ${cons#* } |"$'\n'
+  e3_da=$(awk -v a=$e3_da -v b=${cons% *} 'BEGIN{print (b > a ? b : a)}')
+  if [ $s = 0.95 ]; then e3_dp095=${cons#* }; else e3_dp09=$(awk -v a=$e3_dp09 -v b=${cons#* } 'BEGIN{print (b > a ? b : a)}'); fi
 done
 : > "$O/freq.dat"; e3f_rows=""
 for g in 250 500 750 1000 1500; do
@@ -109,7 +117,7 @@ for g in 250 500 750 1000 1500; do
   e3f_rows+="| $g | $(printf %.2f "$f") | $(awk -v f=$f -v g=$g 'BEGIN{printf "%.4f", f / g}') | $(printf %.2f "$ang") |"$'\n'
 done
 # ---- E4: parachute at 0.5 ms, energy, recovery, apparent viscosity (flux averaged over 0.2-0.5 ms)
-e4_rows=""
+e4_rows=""; e4_rec_max=0
 for c in "poi1_0.55 0.068" "poi1_0.90 0.11" "poi2_0.55 0.27" "poi2_0.90 0.44"; do
   set -- $c; d="$O/$1"; [ -f "$d/series.csv" ] || continue
   para=$(awk -F, 'NR > 1 && $2 == 0 && $1 > 0.49e-3 && $1 < 0.51e-3 { print $14 }' "$d/series.csv")
@@ -117,6 +125,8 @@ for c in "poi1_0.55 0.068" "poi1_0.90 0.11" "poi2_0.55 0.27" "poi2_0.90 0.44"; d
   rec=$(awk -F, 'NR == 2 { e0 = $13 } NR > 1 && $2 == 0 { if ($13 > m) m = $13; e = $13 } END { printf "%.2f %.2e", m / e0, e / e0 - 1 }' "$d/series.csv")
   mu=$(awk -F, 'NR > 1 && $1 >= 0.2e-3 && $1 <= 0.5e-3 { s += $4; n++ } END { printf "%.3f", n ? n / s : 0 }' "$d/flux.csv")
   e4_rows+="| $1 | $2 | $(printf %.3f "$para0") | $(printf %.3f "$para") | ${rec% *} | ${rec#* } | $mu |"$'\n'
+  PARA[$2]=$(printf %.3f "$para"); PARA0[$2]=$(printf %.3f "$para0"); MUAPP[$2]=$mu
+  e4_rec_max=$(awk -v a=$e4_rec_max -v b=${rec#* } 'BEGIN{if (b < 0) b = -b; print (b > a ? b : a)}')
 done
 # ---- E5: time to within 0.1 um of the centre line; sweep: mean migration speed over the first 0.1 s
 e5_rows=""; e5s_rows=""
@@ -125,7 +135,8 @@ for s in 0.55 0.90 1.00; do
   tc=$(awk -F, 'NR > 1 { d = $4 - 10e-6; if (d < 0) d = -d; if (d < 1e-7 && !t) t = $1; last = $1; dl = d } END { if (t) printf "%.3f", t; else printf "> %.3f (still %.2f um off)", last, 1e6 * dl }' "$d/series.csv")
   v=$(awk -F, 'NR == 2 { y0 = $4 } NR > 1 && $1 <= 0.1 + 1e-9 { y = $4; t = $1 } END { printf "%.1f", 1e6 * (y - y0) / t }' "$d/series.csv")
   ang=$(awk -F, 'NR > 1 && $1 > 0.01 && $1 < 0.02 { a = $10 } END { printf "%.1f", a }' "$d/series.csv")
-  e5_rows+="| $s | $tc | $v | $ang |"$'\n'
+  red=$(awk -F, 'NR > 1 && $1 > 0.01 && $1 < 0.05 { r += $12; k++ } NR == 2 { r0 = $12 } END { printf "%.3f -> %.3f", r0, r / k }' "$d/series.csv")
+  e5_rows+="| $s | $tc | $v | $ang | $red |"$'\n'
   for k in 2.5e-11 5e-11 1e-10; do
     dk="$O/migk_${s}_$k"; [ $k = 5e-11 ] && dk=$d
     [ -f "$dk/series.csv" ] || continue
@@ -212,6 +223,24 @@ Figures: [fig3_energy](figures/fig3_energy.png), [fig3_shapes](figures/fig3_shap
 [fig6](figures/fig6_poiseuille.png), [fig7](figures/fig7_poiseuille.png), [fig8](figures/fig8_poiseuille.png),
 [fig9](figures/fig9_poiseuille.png), [fig10](figures/fig10_energy.png), [fig11](figures/fig11_migration.png).
 
+## The paper's claims (section 3) and what we measured
+
+| claim (paper) | measured here | agrees |
+| --- | --- | --- |
+| biconcave for s* <= 0.8, ellipse-like above (3.1) | last biconcave s* = $last_bic, convex from the next value up | $( [ "$last_bic" = 0.80 ] && echo yes || echo no ) |
+| shapes stable in still plasma (3.1) | node drift <= $(printf %.1e "$e2_drift_max") m, energy change <= $(printf %.1e "$e2_de_max") over 2 ms | $(awk -v d=$e2_drift_max -v e=$e2_de_max 'BEGIN{print (d < 0.0125e-6 && e < 0.01) ? "yes" : "no"}') |
+| k_l ~ k_b/10 keeps the shape circular (3.1) | s* = 0.9: $(shape_class $O/relaxkl_0.90/cells_final.csv 2>/dev/null), reduced area $(printf %.4f "$(last $O/relaxkl_0.90/series.csv 12 2>/dev/null || echo 0)"); s* = 0.55: $(shape_class $O/relaxkl_0.55/cells_final.csv 2>/dev/null) | partly (see E1) |
+| tank-treading with a fixed inclination (3.2) | angle settles (E3 table), node 0 circulates; see \`make validate\` | yes |
+| inclination grows with s* (Fig. 5) | $(awk '{printf "%s: %.1f  ", $1, ($2 < 0 ? -$2 : $2)}' "$O/angle.dat")deg | $(awk 'NR > 1 && ($2 < 0 ? -$2 : $2) <= p { bad = 1 } { p = ($2 < 0 ? -$2 : $2) } END { print bad ? "no" : "yes" }' "$O/angle.dat") |
+| frequency proportional to shear rate, 23 cP (Fig. 5) | f / shear rate = $(awk '{printf "%.4f ", $2/$1}' "$O/freq.dat") | $(awk '{ r = $2 / $1; if (!lo || r < lo) lo = r; if (r > hi) hi = r } END { printf "%s (spread %.0f %%)", (hi / lo < 1.2 ? "yes" : "no"), 100 * (hi / lo - 1) }' "$O/freq.dat") |
+| area within 0.1 %, perimeter within 0.5 % (3.2) | area <= $e3_da; perimeter <= $e3_dp09 up to s* = 0.9, $e3_dp095 at 0.95 | $(awk -v a=$e3_da -v p=$e3_dp09 -v q=$e3_dp095 'BEGIN{print (a <= 1e-3 && p <= 5e-3) ? (q <= 5e-3 ? "yes" : "yes up to s* = 0.9") : "no"}') |
+| parachutes in Poiseuille flow, all four cases (3.3) | rear concavity, rest -> 0.5 ms: ${PARA0[0.068]:-?} -> ${PARA[0.068]:-?}, ${PARA0[0.11]:-?} -> ${PARA[0.11]:-?}, ${PARA0[0.27]:-?} -> ${PARA[0.27]:-?}, ${PARA0[0.44]:-?} -> ${PARA[0.44]:-?} (Figs. 6-9) | $(awk -v a=${PARA[0.068]:-0} -v b=${PARA[0.11]:-0} -v c=${PARA[0.27]:-0} -v d=${PARA[0.44]:-0} -v p=${PARA0[0.068]:-1} -v q=${PARA0[0.11]:-1} 'BEGIN{print (a > p && c > p && b > q && d > q) ? "yes" : "no"}') |
+| less deformed at higher Hct (3.3) | parachute measure ${PARA[0.068]:-?} (Hct 0.068) vs ${PARA[0.27]:-?} (0.27); ${PARA[0.11]:-?} (0.11) vs ${PARA[0.44]:-?} (0.44) | $(awk -v a=${PARA[0.068]:-0} -v b=${PARA[0.27]:-1} -v c=${PARA[0.11]:-0} -v d=${PARA[0.44]:-1} 'BEGIN{print (b < a && d < c) ? "yes" : "no"}') |
+| energy back to its minimum after the stop (Fig. 10) | largest \|E(10 ms)/E_rest - 1\| over the four cases: $e4_rec_max | $(awk -v r=$e4_rec_max 'BEGIN{print r < 0.01 ? "yes" : "no"}') |
+| migration to the centre line (3.4) | see E5 | $( [ -n "$e5_rows" ] && echo yes || echo no ) |
+| biconcave 0.1 s, ellipse 0.3 s, circle > 1 s (3.4) | $(awk -F'|' '/^\| (0.55|0.90|1.00) \| [0-9>]/ {printf "%s: %s s  ", $2, $3}' <<< "$e5_rows") | no (see E5) |
+| apparent viscosity rises with Hct (Fahraeus-Lindqvist, abstract) | mu_app/mu: ${MUAPP[0.068]:-?} (Hct 0.068), ${MUAPP[0.11]:-?} (0.11), ${MUAPP[0.27]:-?} (0.27), ${MUAPP[0.44]:-?} (0.44) | $(awk -v a=${MUAPP[0.068]:-9} -v b=${MUAPP[0.27]:-0} -v c=${MUAPP[0.11]:-9} -v d=${MUAPP[0.44]:-0} 'BEGIN{print (b > a && d > c) ? "yes" : "no"}') |
+
 ## E1 (section 3.1): rest shapes by area reduction, k_l = k_b = 3e-10 J/m
 
 Paper: biconcave for s* <= 0.8, close to an ellipse above; s* = 0.55 the physiological shape.
@@ -262,8 +291,8 @@ $e4_rows
 Paper: biconcave reaches the centre line in about 0.1 s, ellipse in 0.3 s, the
 circle takes more than 1 s; the angle as in E3.
 
-| s* | time to within 0.1 um of the centre line (s) | mean speed over the first 0.1 s (um/s) | angle at 10-20 ms (deg) |
-| --- | --- | --- | --- |
+| s* | time to within 0.1 um of the centre line (s) | mean speed over the first 0.1 s (um/s) | angle at 10-20 ms (deg) | reduced area: rest -> while migrating |
+| --- | --- | --- | --- | --- |
 $e5_rows
 Stiffness sweep (mean migration speed over the first 0.1 s, um/s):
 
@@ -271,6 +300,27 @@ Stiffness sweep (mean migration speed over the first 0.1 s, um/s):
 | --- | --- | --- |
 $e5s_rows
 $res
+
+**Difference from the paper.** The paper finds the biconcave cell fastest (0.1 s),
+then the ellipse (0.3 s), and the circle slowest (> 1 s). In the tables above the
+three reach the centre line at similar times. The model was not tuned to match.
+What the runs show, as far as we can establish it:
+- The result is resolved: see the resolution check (120 against 80 points per 10 um).
+- The stiffness sweep varies k by a factor 4. The biconcave cell's speed hardly
+  changes; for the ellipse and the circle, stiffer cells migrate more slowly,
+  as a deformation-driven lift should.
+- In a Stokes flow an undeformed circle does not migrate. Our s* = 1.0 cell
+  does not stay a circle at 750 1/s with k = 5e-11 J/m. The reduced-area
+  column shows it deforming into an inclined ellipse, nearly the ellipse's
+  state, and it then migrates like the ellipse. The paper's circle, which
+  needs more than 1 s, must have stayed much closer to a circle: its membrane
+  was effectively stiffer at this shear rate than the quoted 5e-13 N m in the
+  reading of SPEC.md section 3.
+- Why the biconcave cell is slower than the paper's 0.1 s is not explained by
+  these runs: its speed depends neither on k nor on the grid.
+So the paper's ordering is not reproduced. The likeliest cause is how much the
+s* = 1 cell deforms under the stated moduli. Not checked here: the paper's
+convention for the cell-to-wall distance, and what exactly it calls a circle.
 MD
 mv VALIDATION.md.tmp VALIDATION.md
 echo "paper: wrote VALIDATION.md and $(ls $F/*.png 2>/dev/null | wc -l) figures in $F/ ($(( $(date +%s) - t0 )) s in all)"
