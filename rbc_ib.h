@@ -7,9 +7,10 @@
    rheology in microvessels": a 2-D incompressible Newtonian plasma in a channel
    periodic in x with walls at y = 0 and y = H, solved by the Lie splitting
    (quasi-Stokes projection, advection by the wave-like equation method,
-   diffusion) with P1-iso-P2/P1 finite elements on a regular triangulation.
-   This version holds the fluid part; the membrane and the immersed boundary
-   coupling build on it (see the revision history at the end).
+   diffusion) with P1-iso-P2/P1 finite elements on a regular triangulation;
+   red cells as closed spring chains (stretching, tan^2 bending, area
+   penalty) coupled by the immersed boundary method with the cosine kernel;
+   rest shapes by area reduction; VTK/PNG/CSV output; checkpoints.
 
    Building
    --------
@@ -81,6 +82,11 @@
        rbc_sim_destroy(sim), rbc_sim_add_cell(sim, &m, x, y, &index),
        rbc_sim_step(sim), rbc_sim_fluid(sim) (wall speeds, body force),
        rbc_sim_cell_count/_nodes/_state(sim, ...), rbc_sim_time, rbc_sim_message
+       rbc_polygon_parachute, rbc_polygon_distance   (E4 measures)
+     files and checkpoints (all written as NAME.tmp, then renamed)
+       rbc_write_png, rbc_render_png, rbc_write_vti, rbc_write_vtp,
+       rbc_write_pvd, rbc_write_vtk_legacy, rbc_series_header/_rows,
+       rbc_write_cells_csv, rbc_sim_save, rbc_sim_load
 
    Usage: a cell in shear flow
    ---------------------------
@@ -4048,7 +4054,9 @@ fail:
 /*
    Revision history
      0.1.0  fluid solver: P1-iso-P2/P1, Lie splitting, wave-like advection,
-            FFT + banded LAPACK solves and a banded reference solver.
+            FFT + banded LAPACK solves and a banded reference solver; the
+            spring membrane, rest shapes, IB coupling (rbc_sim); VTK, PNG,
+            CSV output; transactional steps, checkpoint/restart.
 
    ------------------------------------------------------------------------
    This software is available under 2 licenses -- choose whichever you prefer.
