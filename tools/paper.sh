@@ -55,8 +55,10 @@ export R O
 if [ "${SKIP_RUNS:-0}" != 1 ]; then
   echo "paper: $(wc -l < "$O/jobs.txt") runs, $jobs at a time (logs in $O/*.log)"
   xargs -P "$jobs" -L 1 bash -c 'run_one "$@"' _ < "$O/jobs.txt"
-  echo "paper: runs done in $(( $(date +%s) - t0 )) s"
+  echo $(( $(date +%s) - t0 )) > "$O/runtime_s"
+  echo "paper: runs done in $(cat "$O/runtime_s") s"
 fi
+runtime=$(cat "$O/runtime_s" 2>/dev/null || echo "?")
 
 # ---- analysis helpers (awk over series.csv: t,cell,cx,cy,area,perimeter,e_stretch,e_bend,e_area,angle_deg,marker_deg,reduced_area,e_total,parachute)
 last() { awk -F, -v c="$2" 'NR > 1 { v = $c } END { print v }' "$1"; }
@@ -216,7 +218,7 @@ cat > VALIDATION.md.tmp <<MD
 Paper's resolution everywhere: h = 0.125 um (80 points per 10 um), dt = 1 us,
 N = 76, r0 = 2.8 um; rho = 1000 kg/m^3, mu = 1.2e-3 Pa s unless stated.
 Moduli in J/m = the paper's "N m" x 100 (SPEC.md section 3). Reference
-LAPACK. Run time of this \`make paper\`: $(( $(date +%s) - t0 )) s on this 2-core machine.
+LAPACK. Time of the runs of \`make paper\`: $runtime s on this 2-core machine (2 at a time).
 Figures: [fig3_energy](figures/fig3_energy.png), [fig3_shapes](figures/fig3_shapes.png),
 [fig4 biconcave](figures/fig4_biconcave.png), [fig4 ellipse](figures/fig4_ellipse.png),
 [fig5 angle](figures/fig5_angle.png), [fig5 frequency](figures/fig5_frequency.png),
