@@ -407,7 +407,7 @@ static double shear_wave_rate(int ny, double dt, double T)
     const double H = 20e-6, h = H / ny;
     rbc_fluid_config c = small_config(10, ny, h);
     rbc_fluid *f;
-    double a0 = 0, a1 = 0, nrm = 0;
+    double a0 = 0, a1 = 0;
     int n, j, nsteps = (int)floor(T / dt + 0.5);
     c.dt = dt;
     f = make_fluid(&c);
@@ -416,10 +416,9 @@ static double shear_wave_rate(int ny, double dt, double T)
         int i;
         for (i = 0; i < 10; ++i) f->u[j * 10 + i] = 1e-3 * sin(RBC__PI * j / ny);
     }
-    for (j = 0; j <= ny; ++j) a0 += f->u[j * 10] * sin(RBC__PI * j / ny), nrm += pow(sin(RBC__PI * j / ny), 2);
+    for (j = 0; j <= ny; ++j) a0 += f->u[j * 10] * sin(RBC__PI * j / ny);
     for (n = 0; n < nsteps; ++n) CHECK(rbc_fluid_step(f) == RBC_SUCCESS, "%s", f->msg);
     for (j = 0; j <= ny; ++j) a1 += f->u[j * 10] * sin(RBC__PI * j / ny);
-    (void)nrm;
     {
         const double nu = c.viscosity / c.density, lam = 4 / (h * h) * pow(sin(RBC__PI * h / (2 * H)), 2);
         const double discrete = log(1 + dt * nu * lam) / dt, measured = -log(a1 / a0) / (nsteps * dt);
@@ -530,7 +529,6 @@ static void test_shift_invariance(void)
         }
     for (k = 0; k < a->ncnode; ++k) {
         const int I = k % a->ncx, J = k / a->ncx;
-        (void)0;
         CHECK(fabs(a->p[k] - b->p[J * a->ncx + (I + 1) % a->ncx]) <= 1e-11 * max_abs(a->p, a->ncnode),
               "pressure at (%d,%d) not shifted", I, J);
     }

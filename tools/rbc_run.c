@@ -117,15 +117,11 @@ int main(int argc, char **argv)
         return 2;
     }
     if (!strcmp(casename, "relax") && p.cells < 1) p.cells = 1;
-    if (p.check) { /* the cells as circles of radius r0, before any work */
-        for (k = 0; k < p.cells; ++k) {
-            const double cx = (k + 0.5) * p.width / p.cells;
-            (void)cx;
-            if (!(p.y0 - p.radius > 0 && p.y0 + p.radius < p.height)) {
-                fprintf(stderr, "rbc_run: y0=%g m: cell %d (radius=%g m) reaches outside the box (0, height=%g m)\n", p.y0, k,
-                        p.radius, p.height);
-                return 2;
-            }
+    if (p.check) { /* the cells as circles of radius r0 (all at height y0), before any work */
+        if (p.cells > 0 && !(p.y0 - p.radius > 0 && p.y0 + p.radius < p.height)) {
+            fprintf(stderr, "rbc_run: y0=%g m: the cells (radius=%g m) reach outside the box (0, height=%g m)\n", p.y0,
+                    p.radius, p.height);
+            return 2;
         }
         printf("rbc_run: case=%s: keys valid\n", casename);
         return 0;
