@@ -17,7 +17,7 @@ B       := build
 # the benchmark is built for this machine: vectorized for its CPU
 BENCH_CFLAGS ?= -O3 -march=native
 
-.PHONY: all test test-openblas test-io test-run-keys test-asan fuzz validate paper demo bench deps compile-check cc-lines clean
+.PHONY: all test test-openblas test-io test-run-keys test-asan fuzz fuzz-replay validate paper demo bench deps compile-check cc-lines clean
 
 all: $(B)/run_tests $(B)/fluid_channel $(B)/rbc_bench $(B)/rbc_run
 
@@ -100,14 +100,20 @@ test-run-keys: $(B)/rbc_run
 
 # libFuzzer harnesses (clang): the checkpoint loader and rbc_run's key parser,
 # each for FUZZ_SECONDS from the committed seed corpus (copied: it stays clean)
+# (exploration: random, so not part of make test; make test replays the
+# committed corpus, which holds every input that once found a bug).
+# -timeout: an input that runs longer than FUZZ_TIMEOUT s is a hang, a bug.
 FUZZ_SECONDS ?= 30
+FUZZ_TIMEOUT ?= 10
 FUZZ_FLAGS := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-fuzz: | deps $(B)
-	clang $(FUZZ_FLAGS) -o $(B)/fuzz_checkpoint tests/fuzz_checkpoint.c $(LIBS)
-	clang $(FUZZ_FLAGS) -o $(B)/fuzz_keys tests/fuzz_keys.c -lm
+$(B)/fuzz_checkpoint: tests/fuzz_checkpoint.c rbc_ib.h | deps $(B)
+	clang $(FUZZ_FLAGS) -o $@ tests/fuzz_checkpoint.c $(LIBS)
+$(B)/fuzz_keys: tests/fuzz_keys.c tools/rbc_run_keys.h | $(B)
+	clang $(FUZZ_FLAGS) -o $@ tests/fuzz_keys.c -lm
+fuzz: $(B)/fuzz_checkpoint $(B)/fuzz_keys
 	@for f in checkpoint:ckp keys:keys; do \
 	  name=$${f%%:*}; dir=$${f#*:}; rm -rf $(B)/corpus_$$dir; cp -r tests/fuzz/$$dir $(B)/corpus_$$dir; \
-	  $(B)/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -close_fd_mask=3 -print_final_stats=1 -artifact_prefix=$(B)/ $(B)/corpus_$$dir \
+	  $(B)/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -timeout=$(FUZZ_TIMEOUT) -close_fd_mask=3 -print_final_stats=1 -artifact_prefix=$(B)/ $(B)/corpus_$$dir \
 	    > $(B)/fuzz_$$name.log 2>&1; rc=$$?; \
 	  echo "fuzz $$name: $$(grep -E 'stat::number_of_executed_units' $(B)/fuzz_$$name.log | awk '{print $$2}') runs in $(FUZZ_SECONDS) s, \
 	    $$(grep -oE 'cov: [0-9]+' $(B)/fuzz_$$name.log | tail -1), rc $$rc"; \
@@ -122,7 +128,22 @@ test-asan: | deps $(B)
 	  echo "asan+ubsan: $$(tail -n 1 $(B)/asan.log) (unit tests; log in $(B)/asan.log)"; \
 	  [ $$rc -eq 0 ] && ! grep -q "runtime error" $(B)/asan.log || { grep -E "ERROR|runtime error|FAIL" $(B)/asan.log | head -20; exit 1; }
 
-test: compile-check cc-lines test-openblas test-io test-run-keys test-asan $(B)/run_tests
+# the committed fuzz corpus, each input run once under ASan/UBSan with a
+# 20 s hang limit (deterministic; skipped with a note where clang's
+# libFuzzer runtime is missing)
+fuzz-replay: | $(B)
+	@if printf 'int LLVMFuzzerTestOneInput(const char *d, long n){ return 0; }\n' > $(B)/fz.c && \
+	    clang -fsanitize=fuzzer $(B)/fz.c -o $(B)/fz 2>/dev/null; then \
+	  $(MAKE) -s $(B)/fuzz_checkpoint $(B)/fuzz_keys && \
+	  for f in checkpoint:ckp keys:keys; do \
+	    name=$${f%%:*}; dir=$${f#*:}; \
+	    $(B)/fuzz_$$name -timeout=20 -close_fd_mask=3 tests/fuzz/$$dir/* > $(B)/replay_$$name.log 2>&1 \
+	      || { tail -40 $(B)/replay_$$name.log; exit 1; }; \
+	    echo "fuzz-replay $$name: $$(ls tests/fuzz/$$dir | wc -l) inputs, no crash, no hang"; \
+	  done; \
+	else echo "fuzz-replay: clang with libFuzzer (libclang-rt-14-dev) not found, skipped"; fi
+
+test: compile-check cc-lines test-openblas test-io test-run-keys test-asan fuzz-replay $(B)/run_tests
 	@$(B)/run_tests
 
 # long validations (not timed tests): E3 in full, ~1.5 min

@@ -1027,6 +1027,13 @@ RBC_IB_DEF rbc_fluid_config rbc_fluid_config_init(void)
 }
 
 static int rbc__isfinite(double x) { return x == x && x - x == 0.0; }
+static int rbc__all_finite(const double *a, size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; ++i)
+        if (!rbc__isfinite(a[i])) return 0;
+    return 1;
+}
 
 static int rbc__check_config(const rbc_fluid_config *c, char *msg, size_t n)
 {
@@ -2872,9 +2879,11 @@ static void rbc__cell_update_state(rbc__cell *c)
     if (rbc_polygon_measures(c->m.nodes, c->x, c->y, &me) != RBC_SUCCESS) return;
     c->state.measures = me;
     a = atan2(c->y[0] - me.cy, c->x[0] - me.cx);
-    d = a - c->marker_prev;
-    while (d > RBC__PI) d -= 2 * RBC__PI;
-    while (d <= -RBC__PI) d += 2 * RBC__PI;
+    /* the increment wrapped into (-pi, pi]: one fmod, then at most one
+       correction, so no loop whose length depends on the stored angle */
+    d = fmod(a - c->marker_prev, 2 * RBC__PI);
+    if (d > RBC__PI) d -= 2 * RBC__PI;
+    else if (d <= -RBC__PI) d += 2 * RBC__PI;
     c->state.marker_deg += d * 180.0 / RBC__PI;
     c->marker_prev = a;
 }
@@ -3974,6 +3983,20 @@ RBC_IB_DEF int rbc_sim_load(const char *path, const rbc_allocator *allocator, rb
     rbc__get_arr(&b, f->u, (size_t)f->nnode), rbc__get_arr(&b, f->v, (size_t)f->nnode);
     rbc__get_arr(&b, f->p, (size_t)f->ncnode);
     rbc__get_arr(&b, f->fx, (size_t)f->nnode), rbc__get_arr(&b, f->fy, (size_t)f->nnode);
+    if (!b.bad) {
+        /* a saved state is always finite (a step that produces a NaN is
+           rolled back, never committed): anything else is a damaged file */
+        const char *bad = NULL;
+        if (!rbc__isfinite(f->t) || f->t < 0 || f->nstep < 0) bad = "time or step count";
+        else if (!rbc__all_finite(f->u, (size_t)f->nnode) || !rbc__all_finite(f->v, (size_t)f->nnode)) bad = "velocity";
+        else if (!rbc__all_finite(f->p, (size_t)f->ncnode)) bad = "pressure";
+        else if (!rbc__all_finite(f->fx, (size_t)f->nnode) || !rbc__all_finite(f->fy, (size_t)f->nnode)) bad = "force";
+        if (bad) {
+            rc = RBC_ERROR_FORMAT;
+            rbc__format(msg, n, "rbc_sim_load: '%s': the %s is not finite or out of range", path, bad);
+            goto fail;
+        }
+    }
     s->cfg.check_every = (int)rbc__get_i(&b);
     s->nstep = (long)rbc__get_i(&b);
     ncell = rbc__get_i(&b);
@@ -4025,6 +4048,15 @@ RBC_IB_DEF int rbc_sim_load(const char *path, const rbc_allocator *allocator, rb
         c->state.energy.stretch = rbc__get_d(&b), c->state.energy.bend = rbc__get_d(&b);
         c->state.energy.area = rbc__get_d(&b), c->state.energy.total = rbc__get_d(&b);
         c->state.marker_deg = rbc__get_d(&b), c->marker_prev = rbc__get_d(&b);
+        if (!b.bad && (!rbc__all_finite(&c->state.measures.area, 6) || !rbc__isfinite(c->state.energy.total) ||
+                       !rbc__isfinite(c->state.energy.stretch) || !rbc__isfinite(c->state.energy.bend) ||
+                       !rbc__isfinite(c->state.energy.area) || !rbc__isfinite(c->state.marker_deg) ||
+                       !(fabs(c->marker_prev) <= RBC__PI + 1e-12))) {
+            /* marker_prev is an atan2 value, so within [-pi, pi] */
+            rc = RBC_ERROR_FORMAT;
+            rbc__format(msg, n, "rbc_sim_load: '%s': cell %lld: measures, energies or marker angle out of range", path, ci);
+            goto fail;
+        }
         if (b.bad) {
             rc = RBC_ERROR_FORMAT;
             rbc__format(msg, n, "rbc_sim_load: '%s': cell %lld is truncated or corrupt", path, ci);

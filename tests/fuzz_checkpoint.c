@@ -1,8 +1,10 @@
-/* libFuzzer harness: the checkpoint loader (make fuzz). Most inputs are
-   taken as a payload and wrapped in a valid header and CRC, so that the
-   fuzzer reaches the payload parser and not only the CRC check; every
-   fourth input is loaded as it is (header parsing). Grids larger than
-   64 x 64 are skipped to keep each run fast. */
+/* libFuzzer harness: the checkpoint loader (make fuzz). The first byte
+   picks the mode, so that an input means the same thing in any order (a
+   corpus file replays alone): mode % 4 == 3 writes the rest as the file
+   (header parsing); any other mode takes the rest as a payload and wraps it
+   in a valid header and CRC, so that the fuzzer reaches the payload parser
+   and not only the CRC check. Grids larger than 64 x 64 are skipped to keep
+   each run fast; a state that loads is stepped once. */
 #define RBC_IB_IMPLEMENTATION
 #include "../rbc_ib.h"
 #include <stdint.h>
@@ -12,11 +14,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    static unsigned long calls = 0;
     char path[64], msg[512];
     rbc_sim *s = NULL;
     FILE *fp;
-    int raw = (calls++ % 4) == 3, i;
+    int raw, i;
+    if (size < 1) return 0;
+    raw = data[0] % 4 == 3;
+    ++data, --size;
     snprintf(path, sizeof path, "/tmp/rbc_fuzz_%d.ckp", (int)getpid());
     if (!raw && size >= 32) {
         unsigned long long nx = 0, ny = 0;

@@ -143,6 +143,69 @@ static void test_restart_bad_files(void)
     free(e);
 }
 
+/* Re-seal a payload after editing it: the CRC-32 of bytes 24 .. n-5 is
+   stored little-endian in the last four bytes. */
+static void ckp_reseal(unsigned char *e, long n)
+{
+    unsigned long crc = (unsigned long)crc32(crc32(0L, Z_NULL, 0), e + 24, (uInt)(n - 28));
+    int i;
+    for (i = 0; i < 4; ++i) e[n - 4 + i] = (unsigned char)(crc >> (8 * i));
+}
+
+static void ckp_put_double(unsigned char *e, long at, double v)
+{
+    unsigned long long u;
+    int i;
+    memcpy(&u, &v, 8);
+    for (i = 0; i < 8; ++i) e[at + i] = (unsigned char)(u >> (8 * i));
+}
+
+/* A file with a valid CRC but a state no step can produce (the CRC only
+   proves the bytes are the ones written, not that a sane program wrote
+   them): a non-finite or out-of-range marker angle is refused at load.
+   Regression: a marker angle of 1e300 once made the angle unwrapping in
+   rbc_sim_step loop for ever (found by make fuzz). */
+static void test_restart_bad_values(void)
+{
+    rbc_sim *s = ckp_sim(), *o;
+    unsigned char *d = NULL, *e;
+    long n = 0;
+    char msg[512];
+    const double bad[4] = {1e300, -4.0, 0.0, 0.0};
+    int k, rc;
+    if (!s) return;
+    rbc_sim_step(s);
+    CHECK(rbc_sim_save(s, "build/ckp_good.bin", msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
+    rbc_sim_destroy(s);
+    CHECK(read_file("build/ckp_good.bin", &d, &n) == 0, "read");
+    e = (unsigned char *)malloc((size_t)n);
+    for (k = 0; k < 5; ++k) {
+        double v = k < 2 ? bad[k] : k == 2 ? strtod("nan", NULL) : strtod("inf", NULL);
+        memcpy(e, d, (size_t)n);
+        /* the payload ends with the last cell's marker_deg, marker_prev */
+        ckp_put_double(e, n - 4 - (k == 4 ? 16 : 8), v);
+        ckp_reseal(e, n);
+        write_file("build/ckp_bad.bin", e, n);
+        o = (rbc_sim *)1;
+        rc = rbc_sim_load("build/ckp_bad.bin", NULL, &o, msg, sizeof msg);
+        CHECK(rc == RBC_ERROR_FORMAT && o == NULL && strstr(msg, "marker"), "value %d accepted: %d %s", k, rc, msg);
+    }
+    /* a legal angle anywhere in [-pi, pi] loads and steps */
+    memcpy(e, d, (size_t)n);
+    ckp_put_double(e, n - 12, -3.14159);
+    ckp_reseal(e, n);
+    write_file("build/ckp_bad.bin", e, n);
+    rc = rbc_sim_load("build/ckp_bad.bin", NULL, &o, msg, sizeof msg);
+    CHECK(rc == RBC_SUCCESS, "legal marker refused: %s", msg);
+    if (rc == RBC_SUCCESS) {
+        CHECK(rbc_sim_step(o) == RBC_SUCCESS, "%s", rbc_sim_message(o));
+        rbc_sim_destroy(o);
+    }
+    free(d);
+    free(e);
+}
+
 #define CKP_TESTS                                                                    \
     {"checkpoint: 2N steps == N + restart + N, bit for bit", test_restart_exact},   \
-    {"checkpoint: truncated, flipped, version, endian refused", test_restart_bad_files},
+    {"checkpoint: truncated, flipped, version, endian refused", test_restart_bad_files}, \
+    {"checkpoint: sealed but impossible values refused", test_restart_bad_values},
