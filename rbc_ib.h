@@ -299,8 +299,8 @@ typedef struct rbc_measures {
 } rbc_measures;
 
 RBC_IB_DEF int rbc_polygon_measures(int n, const double *x, const double *y, rbc_measures *out);
-/* RBC_SUCCESS, or RBC_ERROR_MEMBRANE_SELF_INTERSECTING (two springs cross, or
-   the area is not positive) */
+/* RBC_SUCCESS, or RBC_ERROR_MEMBRANE_SELF_INTERSECTING (two non-adjacent springs
+   cross or touch, or the area is not positive) */
 RBC_IB_DEF int rbc_polygon_check(int n, const double *x, const double *y);
 /* Parachute measure for a flow along +x: the depth of the rear (upstream)
    concavity along the flow over the cell's length across it,
@@ -2466,12 +2466,22 @@ static double rbc__orient(double ax, double ay, double bx, double by, double cx,
     return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
 }
 
-RBC_IB_DEF int rbc_polygon_check(int n, const double *x, const double *y)
+/* point c, collinear with segment ab, lies on it (touching counts) */
+static int rbc__in_box(double ax, double ay, double bx, double by, double cx, double cy)
+{
+    return cx >= fmin(ax, bx) && cx <= fmax(ax, bx) && cy >= fmin(ay, by) && cy <= fmax(ay, by);
+}
+
+/* rbc_polygon_check, also naming the first pair of crossing springs
+   (i, i+1) and (j, j+1); -1, -1 when the polygon fails another way */
+static int rbc__polygon_check_at(int n, const double *x, const double *y, int *si, int *sj)
 {
     rbc_measures m;
     int i, j, rc = rbc_polygon_measures(n, x, y, &m);
+    *si = *sj = -1;
     if (rc != RBC_SUCCESS) return rc;
-    /* proper crossing of two non-adjacent springs (O(N^2), N ~ 100) */
+    /* two non-adjacent springs that cross or touch (a node on another
+       spring, two nodes at one point) (O(N^2), N ~ 100) */
     for (i = 0; i < n; ++i) {
         const int i1 = i + 1 == n ? 0 : i + 1;
         for (j = i + 2; j < n; ++j) {
@@ -2482,11 +2492,23 @@ RBC_IB_DEF int rbc_polygon_check(int n, const double *x, const double *y)
             o2 = rbc__orient(x[i], y[i], x[i1], y[i1], x[j1], y[j1]);
             o3 = rbc__orient(x[j], y[j], x[j1], y[j1], x[i], y[i]);
             o4 = rbc__orient(x[j], y[j], x[j1], y[j1], x[i1], y[i1]);
-            if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0)))
+            if ((((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) ||
+                (o1 == 0 && rbc__in_box(x[i], y[i], x[i1], y[i1], x[j], y[j])) ||
+                (o2 == 0 && rbc__in_box(x[i], y[i], x[i1], y[i1], x[j1], y[j1])) ||
+                (o3 == 0 && rbc__in_box(x[j], y[j], x[j1], y[j1], x[i], y[i])) ||
+                (o4 == 0 && rbc__in_box(x[j], y[j], x[j1], y[j1], x[i1], y[i1]))) {
+                *si = i, *sj = j;
                 return RBC_ERROR_MEMBRANE_SELF_INTERSECTING;
+            }
         }
     }
     return RBC_SUCCESS;
+}
+
+RBC_IB_DEF int rbc_polygon_check(int n, const double *x, const double *y)
+{
+    int si, sj;
+    return rbc__polygon_check_at(n, x, y, &si, &sj);
 }
 
 static int rbc__check_membrane(const rbc_membrane *m, char *msg, size_t n)
@@ -2982,7 +3004,7 @@ RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
     /* 2. (11)-(12) and (20) into the proposals, checked */
     for (ci = 0; ci < s->ncell; ++ci) {
         rbc__cell *c = &s->cells[ci];
-        int bad = -1;
+        int bad = -1, si, sj;
         for (i = 0; i < c->m.nodes; ++i) {
             rbc__ibw w;
             const rbc__ibw *wp = &c->w[i];
@@ -3007,8 +3029,19 @@ RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
             return rc;
         }
         if (s->cfg.check_every > 0 && (s->nstep + 1) % s->cfg.check_every == 0 &&
-            (rc = rbc_polygon_check(c->m.nodes, c->xn, c->yn)) != RBC_SUCCESS) {
-            rbc__format(s->msg, sizeof s->msg, "step %ld: cell %d: %s", s->nstep + 1, ci, rbc_result_string(rc));
+            (rc = rbc__polygon_check_at(c->m.nodes, c->xn, c->yn, &si, &sj)) != RBC_SUCCESS) {
+            const int n = c->m.nodes;
+            if (si >= 0)
+                rbc__format(s->msg, sizeof s->msg, "step %ld: cell %d: springs %d-%d and %d-%d cross", s->nstep + 1, ci,
+                            si, (si + 1) % n, sj, (sj + 1) % n);
+            else {
+                double A2 = 0;
+                for (i = 0; i < n; ++i)
+                    A2 += c->xn[i] * c->yn[(i + 1) % n] - c->xn[(i + 1) % n] * c->yn[i];
+                rbc__format(s->msg, sizeof s->msg,
+                            "step %ld: cell %d: the membrane is turned inside out or degenerate (signed area %g m^2)",
+                            s->nstep + 1, ci, 0.5 * A2);
+            }
             return rc;
         }
     }

@@ -37,12 +37,12 @@ static void blowup_case(const char *name, int kind, int expect)
         c->y[2] = c->y[1] + 1e-7;
         c->spread = 0; /* positions edited by hand: the cached kernel weights are stale */
     }
-    if (kind == 4) { /* a figure eight: no sharp turn (not a fold), but the springs cross */
+    if (kind == 4) { /* a lopsided figure eight: no sharp turn (not a fold), positive net area, but springs cross */
         rbc__cell *c = &s->cells[0];
         const double cx = c->state.measures.cx, cy = c->state.measures.cy;
         for (k = 0; k < c->m.nodes; ++k) {
             const double t = 2 * RBC__PI * k / c->m.nodes;
-            c->x[k] = cx + 1.5e-6 * sin(t);
+            c->x[k] = cx + 1.5e-6 * sin(t) * (1 - 0.5 * sin(t));
             c->y[k] = cy + 1.0e-6 * sin(t) * cos(t);
         }
         c->spread = 0;
@@ -52,6 +52,7 @@ static void blowup_case(const char *name, int kind, int expect)
     rc = rbc_sim_step(s);
     NOTE("%s: %s -- %s", name, rbc_result_string(rc), rbc_sim_message(s));
     CHECK(rc == expect, "%s: expected %s, got %s", name, rbc_result_string(expect), rbc_result_string(rc));
+    if (kind == 4) CHECK(strstr(rbc_sim_message(s), "cross") != NULL, "the crossing springs are not named");
     CHECK(rbc_sim_save(s, "build/blow_after.ckp", msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
     CHECK(file_equal("build/blow_before.ckp", "build/blow_after.ckp"), "%s: the failed step changed the state", name);
     rbc_sim_destroy(s);

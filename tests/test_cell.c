@@ -91,6 +91,16 @@ static void test_membrane_errors(void)
         x[i] = 2.8e-6 * cos(-2 * RBC__PI * i / 12), y[i] = 2.8e-6 * sin(-2 * RBC__PI * i / 12);
     }
     CHECK(rbc_polygon_check(12, x, y) == RBC_ERROR_MEMBRANE_SELF_INTERSECTING, "clockwise accepted");
+    for (i = 0; i < 12; ++i) { /* lopsided figure eight: positive area, nodes 0 and 6 at one point */
+        const double t = 2 * RBC__PI * i / 12;
+        x[i] = 2.8e-6 * sin(t) * (1 - 0.5 * sin(t));
+        y[i] = 2.8e-6 * sin(t) * cos(t);
+    }
+    CHECK(rbc_polygon_check(12, x, y) == RBC_ERROR_MEMBRANE_SELF_INTERSECTING, "touching springs accepted");
+    for (i = 0; i < 12; ++i) x[i] = 2.8e-6 * cos(2 * RBC__PI * i / 12), y[i] = 2.8e-6 * sin(2 * RBC__PI * i / 12);
+    x[7] = x[6]; /* spring 6-7 vertical, so that node 0 lies on it exactly */
+    x[0] = x[6], y[0] = 0.5 * (y[6] + y[7]);
+    CHECK(rbc_polygon_check(12, x, y) == RBC_ERROR_MEMBRANE_SELF_INTERSECTING, "node on a spring accepted");
 }
 
 /* sum_x h^2 D_h(X - x) = 1 anywhere, across the periodic edge and next to
