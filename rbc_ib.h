@@ -193,7 +193,10 @@ typedef enum rbc_result {
     RBC_RESULT_MIN_ = -1000
 } rbc_result;
 
-/* Allocation callbacks. Either function may be NULL to use RBC_MALLOC/RBC_FREE. */
+/* Allocation callbacks. Either function may be NULL to use RBC_MALLOC/RBC_FREE.
+   Everything a fluid or simulation allocates goes through them, its file
+   writers and zlib's work memory included; rbc_relax uses the allocator in
+   its config, rbc_write_png (no object) RBC_MALLOC. */
 typedef struct rbc_allocator {
     void *(*alloc)(size_t size, void *user);
     void (*free)(void *ptr, void *user);
@@ -331,6 +334,7 @@ typedef struct rbc_relax_config {
                           than tol (relative) over 1/4 of the damping time */
     long max_steps;    /* RBC_ERROR_NOT_CONVERGED past this   (2e7)    */
     int history_every; /* steps between energy-history samples (100)   */
+    rbc_allocator allocator; /* for the work arrays; zero: RBC_MALLOC  */
 } rbc_relax_config;
 
 typedef struct rbc_relax_result {
@@ -2572,6 +2576,7 @@ RBC_IB_DEF int rbc_relax(const rbc_relax_config *c, double *x, double *y, rbc_re
     const rbc_membrane *mb;
     rbc_membrane work; /* with the ramped s_e */
     double *buf, *xp, *yp, *fx, *fy;
+    rbc__mem mem;
     double dt, A, B, C, t = 0, Ewin = -1, grad2 = 0, s0, ramp;
     long step, window;
     int n, i, rc, nh = 0, bad = -1;
@@ -2598,7 +2603,8 @@ RBC_IB_DEF int rbc_relax(const rbc_relax_config *c, double *x, double *y, rbc_re
         return RBC_ERROR_INVALID_ARGUMENT;
     }
     n = mb->nodes;
-    buf = (double *)RBC_MALLOC(sizeof(double) * 4 * (size_t)n);
+    mem.a = c->allocator;
+    buf = (double *)rbc__alloc(&mem, sizeof(double) * 4 * (size_t)n);
     if (!buf) {
         rbc__format(msg, msg_size, "rbc_relax: out of memory");
         return RBC_ERROR_OUT_OF_MEMORY;
@@ -2638,7 +2644,7 @@ RBC_IB_DEF int rbc_relax(const rbc_relax_config *c, double *x, double *y, rbc_re
         if (rc != RBC_SUCCESS) {
             rbc__format(msg, msg_size, "rbc_relax: the membrane folded at node %d after %ld steps (t = %g s, dt = %g s)",
                         bad, step, t, dt);
-            RBC_FREE(buf);
+            rbc__free(&mem, buf);
             return rc;
         }
         for (i = 0; i < n; ++i) {
@@ -2652,7 +2658,7 @@ RBC_IB_DEF int rbc_relax(const rbc_relax_config *c, double *x, double *y, rbc_re
         }
         if (!rbc__isfinite(ke) || !rbc__isfinite(e.total)) {
             rbc__format(msg, msg_size, "rbc_relax: non-finite energy after %ld steps (dt = %g s too large?)", step, dt);
-            RBC_FREE(buf);
+            rbc__free(&mem, buf);
             return RBC_ERROR_NONFINITE;
         }
         if (history && c->history_every > 0 && step % c->history_every == 0 && nh < history_capacity) {
@@ -2680,7 +2686,7 @@ RBC_IB_DEF int rbc_relax(const rbc_relax_config *c, double *x, double *y, rbc_re
     if (history_count) *history_count = nh;
     if (step == c->max_steps) {
         rbc__format(msg, msg_size, "rbc_relax: energy not converged to %g after %ld steps (t = %g s)", c->tol, step, t);
-        RBC_FREE(buf);
+        rbc__free(&mem, buf);
         return RBC_ERROR_NOT_CONVERGED;
     }
     {
@@ -2688,7 +2694,7 @@ RBC_IB_DEF int rbc_relax(const rbc_relax_config *c, double *x, double *y, rbc_re
         rbc_polygon_measures(n, x, y, &me);
         for (i = 0; i < n; ++i) x[i] -= me.cx, y[i] -= me.cy;
     }
-    RBC_FREE(buf);
+    rbc__free(&mem, buf);
     return RBC_SUCCESS;
 }
 
@@ -2941,7 +2947,10 @@ RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *s, const rbc_membrane *m, const double 
     if (s->ncell == s->cap) {
         const int cap = s->cap ? 2 * s->cap : 4;
         rbc__cell *nc = (rbc__cell *)rbc__alloc(&s->mem, sizeof(rbc__cell) * (size_t)cap);
-        if (!nc) return RBC_ERROR_OUT_OF_MEMORY;
+        if (!nc) {
+            rbc__format(s->msg, sizeof s->msg, "rbc_sim_add_cell: out of memory for %d cells", cap);
+            return RBC_ERROR_OUT_OF_MEMORY;
+        }
         if (s->ncell) memcpy(nc, s->cells, sizeof(rbc__cell) * (size_t)s->ncell);
         rbc__free(&s->mem, s->cells);
         s->cells = nc;
@@ -2954,6 +2963,7 @@ RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *s, const rbc_membrane *m, const double 
     c->w = (rbc__ibw *)rbc__alloc(&s->mem, sizeof(rbc__ibw) * (size_t)n);
     if (!c->x || !c->w) {
         rbc__cell_free(&s->mem, c);
+        rbc__format(s->msg, sizeof s->msg, "rbc_sim_add_cell: out of memory for a cell of %d nodes", n);
         return RBC_ERROR_OUT_OF_MEMORY;
     }
     c->y = c->x + n;
@@ -3179,7 +3189,38 @@ static void rbc__png_chunk(rbc__out *o, const char *type, const unsigned char *d
     rbc__out_write(o, b, 4);
 }
 
-RBC_IB_DEF int rbc_write_png(const char *path, int width, int height, const unsigned char *rgb, char *msg, size_t n)
+/* zlib deflate (compress2's format, level 6) whose work memory comes from
+   the caller's allocator: zlib's own allocations fail like ours */
+static voidpf rbc__zalloc(voidpf opaque, uInt items, uInt size)
+{
+    const rbc__mem *m = (const rbc__mem *)opaque;
+    if (size && items > (size_t)-1 / size) return Z_NULL;
+    return rbc__alloc(m, (size_t)items * size);
+}
+
+static void rbc__zfree(voidpf opaque, voidpf p) { rbc__free((const rbc__mem *)opaque, p); }
+
+static int rbc__deflate(const rbc__mem *mem, unsigned char *dst, uLongf *dstlen, const unsigned char *src, uLong srclen)
+{
+    z_stream zs;
+    int zr;
+    memset(&zs, 0, sizeof zs);
+    zs.zalloc = rbc__zalloc;
+    zs.zfree = rbc__zfree;
+    zs.opaque = (voidpf)mem;
+    if ((zr = deflateInit(&zs, 6)) != Z_OK) return zr == Z_MEM_ERROR ? RBC_ERROR_OUT_OF_MEMORY : RBC_ERROR_IO;
+    zs.next_in = (Bytef *)src; /* zlib does not write through next_in */
+    zs.avail_in = (uInt)srclen;
+    zs.next_out = dst;
+    zs.avail_out = (uInt)*dstlen;
+    zr = deflate(&zs, Z_FINISH);
+    *dstlen = zs.total_out;
+    deflateEnd(&zs);
+    return zr == Z_STREAM_END ? RBC_SUCCESS : zr == Z_MEM_ERROR ? RBC_ERROR_OUT_OF_MEMORY : RBC_ERROR_IO;
+}
+
+static int rbc__write_png_mem(const rbc__mem *mem, const char *path, int width, int height, const unsigned char *rgb,
+                              char *msg, size_t n)
 {
     static const unsigned char sig[8] = {137, 80, 78, 71, 13, 10, 26, 10};
     unsigned char ihdr[13];
@@ -3193,12 +3234,12 @@ RBC_IB_DEF int rbc_write_png(const char *path, int width, int height, const unsi
         return RBC_ERROR_INVALID_ARGUMENT;
     }
     rawlen = (row + 1) * (size_t)height;
-    raw = (unsigned char *)RBC_MALLOC(rawlen);
+    raw = (unsigned char *)rbc__alloc(mem, rawlen);
     zlen = compressBound((uLong)rawlen);
-    z = (unsigned char *)RBC_MALLOC(zlen);
+    z = (unsigned char *)rbc__alloc(mem, zlen);
     if (!raw || !z) {
-        RBC_FREE(raw);
-        RBC_FREE(z);
+        rbc__free(mem, raw);
+        rbc__free(mem, z);
         rbc__format(msg, n, "rbc_write_png: out of memory");
         return RBC_ERROR_OUT_OF_MEMORY;
     }
@@ -3206,15 +3247,15 @@ RBC_IB_DEF int rbc_write_png(const char *path, int width, int height, const unsi
         raw[(row + 1) * (size_t)y] = 0;
         memcpy(raw + (row + 1) * (size_t)y + 1, rgb + row * (size_t)y, row);
     }
-    if (compress2(z, &zlen, raw, (uLong)rawlen, 6) != Z_OK) {
-        RBC_FREE(raw);
-        RBC_FREE(z);
-        rbc__format(msg, n, "rbc_write_png: zlib compress failed");
-        return RBC_ERROR_IO;
+    if ((rc = rbc__deflate(mem, z, &zlen, raw, (uLong)rawlen)) != RBC_SUCCESS) {
+        rbc__free(mem, raw);
+        rbc__free(mem, z);
+        rbc__format(msg, n, rc == RBC_ERROR_OUT_OF_MEMORY ? "rbc_write_png: out of memory" : "rbc_write_png: zlib deflate failed");
+        return rc;
     }
     if ((rc = rbc__out_open(&o, path, 1, msg, n)) != RBC_SUCCESS) {
-        RBC_FREE(raw);
-        RBC_FREE(z);
+        rbc__free(mem, raw);
+        rbc__free(mem, z);
         return rc;
     }
     rbc__be32(ihdr, (unsigned long)width);
@@ -3228,9 +3269,16 @@ RBC_IB_DEF int rbc_write_png(const char *path, int width, int height, const unsi
     rbc__png_chunk(&o, "IHDR", ihdr, 13);
     rbc__png_chunk(&o, "IDAT", z, zlen);
     rbc__png_chunk(&o, "IEND", NULL, 0);
-    RBC_FREE(raw);
-    RBC_FREE(z);
+    rbc__free(mem, raw);
+    rbc__free(mem, z);
     return rbc__out_close(&o, msg, n);
+}
+
+RBC_IB_DEF int rbc_write_png(const char *path, int width, int height, const unsigned char *rgb, char *msg, size_t n)
+{
+    rbc__mem mem;
+    memset(&mem, 0, sizeof mem);
+    return rbc__write_png_mem(&mem, path, width, height, rgb, msg, n);
 }
 
 /* >>io_render --------------------------------------------------------------- */
@@ -3327,11 +3375,13 @@ RBC_IB_DEF int rbc_render_png(const rbc_sim *s, const char *path, int width, int
     double L, H, scale, umax = 0, ox, oy;
     int pw, ph, x, y, k, ci, rc, bar = 90;
     char label[32];
+    const rbc__mem *mem;
     if (!s || width < 120 || height < 60) {
         rbc__format(msg, n, "rbc_render_png: %d x %d pixels is too small (at least 120 x 60)", width, height);
         return RBC_ERROR_INVALID_ARGUMENT;
     }
     f = s->fluid;
+    mem = &s->mem;
     L = f->cfg.length;
     H = f->cfg.height;
     scale = fmin((width - bar - 10) / L, (height - 10) / H); /* pixels per metre */
@@ -3341,7 +3391,7 @@ RBC_IB_DEF int rbc_render_png(const rbc_sim *s, const char *path, int width, int
     oy = (height - ph) / 2;
     im.w = width;
     im.h = height;
-    im.p = (unsigned char *)RBC_MALLOC((size_t)3 * width * height);
+    im.p = (unsigned char *)rbc__alloc(mem, (size_t)3 * width * height);
     if (!im.p) {
         rbc__format(msg, n, "rbc_render_png: out of memory");
         return RBC_ERROR_OUT_OF_MEMORY;
@@ -3409,8 +3459,8 @@ RBC_IB_DEF int rbc_render_png(const rbc_sim *s, const char *path, int width, int
         rbc__text(&im, bx + 15, by0 + bh - 10, "0", 2, black);
         rbc__text(&im, bx + 15, by0 + bh / 2, "m/s", 2, black);
     }
-    rc = rbc_write_png(path, width, height, im.p, msg, n);
-    RBC_FREE(im.p);
+    rc = rbc__write_png_mem(mem, path, width, height, im.p, msg, n);
+    rbc__free(mem, im.p);
     return rc;
 }
 
@@ -3425,14 +3475,13 @@ typedef struct rbc__vtkarr {
     uLongf zlen;
 } rbc__vtkarr;
 
-static int rbc__vtk_compress(rbc__vtkarr *a)
+static int rbc__vtk_compress(const rbc__mem *mem, rbc__vtkarr *a)
 {
     const uLong len = (uLong)(sizeof(double) * a->ncomp * a->count);
     a->zlen = compressBound(len);
-    a->z = (unsigned char *)RBC_MALLOC(a->zlen);
+    a->z = (unsigned char *)rbc__alloc(mem, a->zlen);
     if (!a->z) return RBC_ERROR_OUT_OF_MEMORY;
-    if (compress2(a->z, &a->zlen, (const Bytef *)a->data, len, 6) != Z_OK) return RBC_ERROR_IO;
-    return RBC_SUCCESS;
+    return rbc__deflate(mem, a->z, &a->zlen, (const unsigned char *)a->data, len);
 }
 
 static int rbc__little_endian(void)
@@ -3468,24 +3517,24 @@ static void rbc__vtk_appended(rbc__out *o, rbc__vtkarr *a, int n)
 }
 
 /* nodal fields on the (nx+1) x (ny+1) grid with the periodic copy */
-static int rbc__grid_fields(const rbc_fluid *f, double **vel, double **pre, double **vor)
+static int rbc__grid_fields(const rbc__mem *mem, const rbc_fluid *f, double **vel, double **pre, double **vor)
 {
     const int nx = f->nx, ny = f->ny, W = nx + 1;
     const size_t np = (size_t)W * (ny + 1);
-    double *V = (double *)RBC_MALLOC(sizeof(double) * 3 * np), *P = (double *)RBC_MALLOC(sizeof(double) * np);
-    double *O = (double *)RBC_MALLOC(sizeof(double) * np), *cnt;
+    double *V = (double *)rbc__alloc(mem, sizeof(double) * 3 * np), *P = (double *)rbc__alloc(mem, sizeof(double) * np);
+    double *O = (double *)rbc__alloc(mem, sizeof(double) * np), *cnt;
     int i, j;
     if (!V || !P || !O) {
-        RBC_FREE(V);
-        RBC_FREE(P);
-        RBC_FREE(O);
+        rbc__free(mem, V);
+        rbc__free(mem, P);
+        rbc__free(mem, O);
         return RBC_ERROR_OUT_OF_MEMORY;
     }
-    cnt = (double *)RBC_MALLOC(sizeof(double) * np);
+    cnt = (double *)rbc__alloc(mem, sizeof(double) * np);
     if (!cnt) {
-        RBC_FREE(V);
-        RBC_FREE(P);
-        RBC_FREE(O);
+        rbc__free(mem, V);
+        rbc__free(mem, P);
+        rbc__free(mem, O);
         return RBC_ERROR_OUT_OF_MEMORY;
     }
     memset(O, 0, sizeof(double) * np);
@@ -3526,7 +3575,7 @@ static int rbc__grid_fields(const rbc_fluid *f, double **vel, double **pre, doub
         O[b] = O[a], cnt[b] = cnt[a];
     }
     for (i = 0; i < (int)np; ++i) O[i] /= cnt[i];
-    RBC_FREE(cnt);
+    rbc__free(mem, cnt);
     *vel = V;
     *pre = P;
     *vor = O;
@@ -3543,7 +3592,7 @@ RBC_IB_DEF int rbc_write_vti(const rbc_sim *s, const char *path, char *msg, size
     int rc, k;
     if (!s) return RBC_ERROR_INVALID_ARGUMENT;
     f = s->fluid;
-    if ((rc = rbc__grid_fields(f, &V, &P, &O)) != RBC_SUCCESS) {
+    if ((rc = rbc__grid_fields(&s->mem, f, &V, &P, &O)) != RBC_SUCCESS) {
         rbc__format(msg, n, "rbc_write_vti: out of memory");
         return rc;
     }
@@ -3552,7 +3601,7 @@ RBC_IB_DEF int rbc_write_vti(const rbc_sim *s, const char *path, char *msg, size
     a[1].name = "pressure", a[1].ncomp = 1, a[1].data = P;
     a[2].name = "vorticity", a[2].ncomp = 1, a[2].data = O;
     for (k = 0; k < 3; ++k) a[k].count = (size_t)(f->nx + 1) * (f->ny + 1);
-    for (k = 0; k < 3 && rc == RBC_SUCCESS; ++k) rc = rbc__vtk_compress(&a[k]);
+    for (k = 0; k < 3 && rc == RBC_SUCCESS; ++k) rc = rbc__vtk_compress(&s->mem, &a[k]);
     if (rc == RBC_SUCCESS) rc = rbc__out_open(&o, path, 1, msg, n);
     if (rc == RBC_SUCCESS) {
         rbc__out_printf(&o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"%s\" header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\">\n",
@@ -3566,13 +3615,15 @@ RBC_IB_DEF int rbc_write_vti(const rbc_sim *s, const char *path, char *msg, size
         rbc__out_printf(&o, "     </PointData>\n    </Piece>\n  </ImageData>\n");
         rbc__vtk_appended(&o, a, 3);
         rc = rbc__out_close(&o, msg, n);
+    } else if (rc == RBC_ERROR_OUT_OF_MEMORY) {
+        rbc__format(msg, n, "rbc_write_vti: out of memory");
     } else if (rc != RBC_ERROR_IO) {
         rbc__format(msg, n, "rbc_write_vti: compression failed");
     }
-    for (k = 0; k < 3; ++k) RBC_FREE(a[k].z);
-    RBC_FREE(V);
-    RBC_FREE(P);
-    RBC_FREE(O);
+    for (k = 0; k < 3; ++k) rbc__free(&s->mem, a[k].z);
+    rbc__free(&s->mem, V);
+    rbc__free(&s->mem, P);
+    rbc__free(&s->mem, O);
     return rc;
 }
 
@@ -3586,7 +3637,7 @@ RBC_IB_DEF int rbc_write_vtp(const rbc_sim *s, const char *path, char *msg, size
     rbc__out o;
     if (!s) return RBC_ERROR_INVALID_ARGUMENT;
     for (ci = 0; ci < s->ncell; ++ci) np += (size_t)s->cells[ci].m.nodes;
-    buf = (double *)RBC_MALLOC(sizeof(double) * 9 * (np ? np : 1));
+    buf = (double *)rbc__alloc(&s->mem, sizeof(double) * 9 * (np ? np : 1));
     if (!buf) {
         rbc__format(msg, n, "rbc_write_vtp: out of memory");
         return RBC_ERROR_OUT_OF_MEMORY;
@@ -3611,7 +3662,7 @@ RBC_IB_DEF int rbc_write_vtp(const rbc_sim *s, const char *path, char *msg, size
     a[0].name = "Points", a[0].ncomp = 3, a[0].data = buf, a[0].count = np;
     a[1].name = "force", a[1].ncomp = 3, a[1].data = buf + 3 * np, a[1].count = np;
     a[2].name = "velocity", a[2].ncomp = 3, a[2].data = buf + 6 * np, a[2].count = np;
-    for (k = 0; k < 3 && rc == RBC_SUCCESS; ++k) rc = rbc__vtk_compress(&a[k]);
+    for (k = 0; k < 3 && rc == RBC_SUCCESS; ++k) rc = rbc__vtk_compress(&s->mem, &a[k]);
     if (rc == RBC_SUCCESS) rc = rbc__out_open(&o, path, 1, msg, n);
     if (rc == RBC_SUCCESS) {
         size_t base = 0, nc = 0;
@@ -3640,11 +3691,13 @@ RBC_IB_DEF int rbc_write_vtp(const rbc_sim *s, const char *path, char *msg, size
         rbc__out_printf(&o, "\n      </DataArray>\n     </Lines>\n    </Piece>\n  </PolyData>\n");
         rbc__vtk_appended(&o, a, 3);
         rc = rbc__out_close(&o, msg, n);
+    } else if (rc == RBC_ERROR_OUT_OF_MEMORY) {
+        rbc__format(msg, n, "rbc_write_vtp: out of memory");
     } else if (rc != RBC_ERROR_IO) {
         rbc__format(msg, n, "rbc_write_vtp: compression failed");
     }
-    for (k = 0; k < 3; ++k) RBC_FREE(a[k].z);
-    RBC_FREE(buf);
+    for (k = 0; k < 3; ++k) rbc__free(&s->mem, a[k].z);
+    rbc__free(&s->mem, buf);
     return rc;
 }
 
@@ -3659,7 +3712,7 @@ RBC_IB_DEF int rbc_write_vtk_legacy(const rbc_sim *s, const char *grid_path, con
         const size_t np = (size_t)(f->nx + 1) * (f->ny + 1);
         double *V, *P, *O;
         size_t q;
-        if ((rc = rbc__grid_fields(f, &V, &P, &O)) != RBC_SUCCESS) {
+        if ((rc = rbc__grid_fields(&s->mem, f, &V, &P, &O)) != RBC_SUCCESS) {
             rbc__format(msg, n, "rbc_write_vtk_legacy: out of memory");
             return rc;
         }
@@ -3676,9 +3729,9 @@ RBC_IB_DEF int rbc_write_vtk_legacy(const rbc_sim *s, const char *grid_path, con
             for (q = 0; q < np; ++q) rbc__out_printf(&o, "%.17g\n", O[q]);
             rc = rbc__out_close(&o, msg, n);
         }
-        RBC_FREE(V);
-        RBC_FREE(P);
-        RBC_FREE(O);
+        rbc__free(&s->mem, V);
+        rbc__free(&s->mem, P);
+        rbc__free(&s->mem, O);
         if (rc != RBC_SUCCESS) return rc;
     }
     if (cells_path) {

@@ -73,7 +73,7 @@ static int oom_trial(fail_alloc *fa, const double *x, const double *y, const rbc
     rbc_allocator al;
     rbc_sim_config c = rbc_sim_config_init();
     rbc_sim *s = NULL;
-    char msg[512];
+    char msg[512] = "";
     int rc, k;
     al.alloc = fa_alloc;
     al.free = fa_free;
@@ -85,8 +85,27 @@ static int oom_trial(fail_alloc *fa, const double *x, const double *y, const rbc
     if (rc == RBC_SUCCESS) rc = rbc_sim_add_cell(s, m, x, y, NULL);
     if (rc == RBC_SUCCESS) rc = rbc_sim_add_cell(s, m, x, y, NULL); /* grows nothing new: same capacity */
     for (k = 0; k < 2 && rc == RBC_SUCCESS; ++k) rc = rbc_sim_step(s);
+    /* every writer draws on the same allocator (zlib's work memory too) */
+    if (rc == RBC_SUCCESS) rc = rbc_write_vti(s, "build/oom.vti", msg, sizeof msg);
+    if (rc == RBC_SUCCESS) rc = rbc_write_vtp(s, "build/oom.vtp", msg, sizeof msg);
+    if (rc == RBC_SUCCESS) rc = rbc_write_vtk_legacy(s, "build/oom_grid.vtk", "build/oom_cells.vtk", msg, sizeof msg);
+    if (rc == RBC_SUCCESS) rc = rbc_render_png(s, "build/oom.png", 160, 120, msg, sizeof msg);
+    if (rc == RBC_SUCCESS) rc = rbc_sim_save(s, "build/oom.ckp", msg, sizeof msg);
+    if (rc == RBC_ERROR_OUT_OF_MEMORY && !strstr(msg, "out of memory") && !strstr(rbc_sim_message(s), "out of memory"))
+        rc = -100; /* the message must say what happened */
     rbc_sim_destroy(s);
     return rc;
+}
+
+static const char *const oom_files[] = {"build/oom.vti", "build/oom.vtp", "build/oom_grid.vtk", "build/oom_cells.vtk",
+                                        "build/oom.png", "build/oom.ckp"};
+
+static void copy_file(const char *from, const char *to)
+{
+    unsigned char *d = NULL;
+    long n = 0;
+    if (read_file(from, &d, &n) == 0) write_file(to, d, n);
+    free(d);
 }
 
 static void test_out_of_memory(void)
@@ -105,6 +124,11 @@ static void test_out_of_memory(void)
     rc = oom_trial(&fa, x, y, &m);
     CHECK(rc == RBC_SUCCESS && fa.live == 0, "clean run: rc %d, %ld blocks left", rc, fa.live);
     total = fa.count;
+    for (i = 0; i < 6; ++i) {
+        char clean[64];
+        snprintf(clean, sizeof clean, "%s.clean", oom_files[i]);
+        copy_file(oom_files[i], clean);
+    }
     for (k = 1; k <= total; ++k) {
         memset(&fa, 0, sizeof fa);
         fa.fail_at = k;
@@ -113,9 +137,34 @@ static void test_out_of_memory(void)
             ++bad;
             CHECK(0, "allocation %ld of %ld failing: rc %s, %ld blocks leaked", k, total, rbc_result_string(rc), fa.live);
         }
+        for (i = 0; i < 6; ++i) { /* a writer that ran out of memory left the earlier file whole */
+            char clean[64];
+            snprintf(clean, sizeof clean, "%s.clean", oom_files[i]);
+            if (!file_equal(oom_files[i], clean)) {
+                ++bad;
+                CHECK(0, "allocation %ld failing damaged %s", k, oom_files[i]);
+            }
+        }
     }
-    NOTE("%ld allocations in create + 2 cells + 2 steps; each failing in turn gives out-of-memory and leaks nothing (%ld bad)",
-         total, bad);
+    NOTE("%ld allocations in create + 2 cells + 2 steps + 5 writers; each failing in turn gives out-of-memory, "
+         "leaks nothing and leaves every earlier file whole (%ld bad)", total, bad);
+    { /* rest shapes: the relax work arrays come from the config's allocator */
+        rbc_relax_config rc_ = rbc_relax_config_init(0.9);
+        double rx[16], ry[16];
+        char msg[256];
+        rc_.membrane = rbc_membrane_init(16, 1.5e-6, 1e-11, 0.9);
+        rc_.max_steps = 100;
+        rc_.allocator.alloc = fa_alloc, rc_.allocator.free = fa_free, rc_.allocator.user = &fa;
+        memset(&fa, 0, sizeof fa);
+        fa.fail_at = 1;
+        rc = rbc_relax(&rc_, rx, ry, NULL, NULL, 0, NULL, msg, sizeof msg);
+        CHECK(rc == RBC_ERROR_OUT_OF_MEMORY && fa.count == 1 && fa.live == 0, "relax: rc %d, %ld calls, %ld live", rc, fa.count,
+              fa.live);
+        memset(&fa, 0, sizeof fa);
+        fa.fail_at = -1;
+        rc = rbc_relax(&rc_, rx, ry, NULL, NULL, 0, NULL, msg, sizeof msg);
+        CHECK(fa.count >= 1 && fa.live == 0, "relax: %ld allocations through the allocator, %ld live", fa.count, fa.live);
+    }
 }
 
 #define ROBUST_TESTS                                                                   \
