@@ -105,6 +105,7 @@ test-run-keys: $(B)/rbc_run
 # -timeout: an input that runs longer than FUZZ_TIMEOUT s is a hang, a bug.
 FUZZ_SECONDS ?= 30
 FUZZ_TIMEOUT ?= 10
+FUZZ_SEED ?= 0
 FUZZ_FLAGS := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
 $(B)/fuzz_checkpoint: tests/fuzz_checkpoint.c rbc_ib.h | deps $(B)
 	clang $(FUZZ_FLAGS) -o $@ tests/fuzz_checkpoint.c $(LIBS)
@@ -113,7 +114,7 @@ $(B)/fuzz_keys: tests/fuzz_keys.c tools/rbc_run_keys.h | $(B)
 fuzz: $(B)/fuzz_checkpoint $(B)/fuzz_keys
 	@for f in checkpoint:ckp keys:keys; do \
 	  name=$${f%%:*}; dir=$${f#*:}; rm -rf $(B)/corpus_$$dir; cp -r tests/fuzz/$$dir $(B)/corpus_$$dir; \
-	  $(B)/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -timeout=$(FUZZ_TIMEOUT) -close_fd_mask=3 -print_final_stats=1 -artifact_prefix=$(B)/ $(B)/corpus_$$dir \
+	  $(B)/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -timeout=$(FUZZ_TIMEOUT) -seed=$(FUZZ_SEED) -close_fd_mask=3 -print_final_stats=1 -artifact_prefix=$(B)/ $(B)/corpus_$$dir \
 	    > $(B)/fuzz_$$name.log 2>&1; rc=$$?; \
 	  echo "fuzz $$name: $$(grep -E 'stat::number_of_executed_units' $(B)/fuzz_$$name.log | awk '{print $$2}') runs in $(FUZZ_SECONDS) s, \
 	    $$(grep -oE 'cov: [0-9]+' $(B)/fuzz_$$name.log | tail -1), rc $$rc"; \
