@@ -16,6 +16,10 @@ t0=$(date +%s)
 
 # ---- the runs: name, then rbc_run keys. Longest first.
 {
+  # E5 with a 20x stiffer membrane, k = 1e-9 J/m (explicit membrane forces:
+  # stable at dt = 0.25 us, not at 1 us), first 0.1 s
+  for s in 1.00 0.90 0.55; do
+    echo "migstiff_$s case=migrate s_star=$s kl=1e-9 kb=1e-9 dt=2.5e-7 t_end=0.1 every=8000 vtk=0 png=0"; done
   # E5: lateral migration, 750 1/s, k = 5e-11 J/m, centre 5 um above the bottom wall
   for s in 1.00 0.90 0.55; do
     echo "mig_$s case=migrate s_star=$s t_end=1.5 stop_center=1e-7 every=2000 vtk=0 png=0"; done
@@ -23,6 +27,12 @@ t0=$(date +%s)
   for s in 0.55 0.90 1.00; do for k in 2.5e-11 1e-10; do
     echo "migk_${s}_$k case=migrate s_star=$s kl=$k kb=$k t_end=0.1 every=2000 vtk=0 png=0"; done; done
   echo "migres_0.55_g120 case=migrate s_star=0.55 grid=120 t_end=0.05 every=1000 vtk=0 png=0"
+  # E5 time-step check (first 20 ms) and inertia check: rho / 4 with dt / 4
+  # keeps nu dt (the splitting's parameter) and changes only the inertia
+  for s in 0.55 1.00; do
+    echo "migdt_${s}_5e-7 case=migrate s_star=$s dt=5e-7 t_end=0.02 every=2000 vtk=0 png=0"
+    echo "migdt_${s}_2.5e-7 case=migrate s_star=$s dt=2.5e-7 t_end=0.02 every=4000 vtk=0 png=0"; done
+  echo "migrho_1.00_250 case=migrate s_star=1.00 rho=250 dt=2.5e-7 t_end=0.02 every=4000 vtk=0 png=0"
   # E3: tank-treading frequency against shear rate, 23 cP, k = 3e-10 J/m
   for g in 250 500 750 1000 1500; do
     te=$(awk -v g=$g 'BEGIN{printf "%.4f", 0.02 + 1.6/(0.04*g)}')
@@ -153,6 +163,33 @@ if [ -f "$O/migres_0.55_g120/series.csv" ] && [ -f "$O/mig_0.55/series.csv" ]; t
   res="Resolution check, s* = 0.55: centroid height at t = 0.05 s is $y80 um with 80 points per 10 um and $y120 um with 120 (start 5 um)."
 fi
 
+# E5 checks: centroid rise over the first 20 ms against dt; inertia; stiff membrane
+rise20() { awk -F, 'NR == 2 { y0 = $4 } NR > 1 && $1 <= 0.02 + 1e-9 { y = $4 } END { printf "%.3f", 1e6 * (y - y0) }' "$1"; }
+e5dt_rows=""
+for s in 0.55 1.00; do
+  [ -f "$O/mig_$s/series.csv" ] && [ -f "$O/migdt_${s}_5e-7/series.csv" ] && [ -f "$O/migdt_${s}_2.5e-7/series.csv" ] || continue
+  a=$(rise20 "$O/mig_$s/series.csv"); b=$(rise20 "$O/migdt_${s}_5e-7/series.csv"); c=$(rise20 "$O/migdt_${s}_2.5e-7/series.csv")
+  # observed order p from three halvings, Richardson limit c + (c - b) / (2^p - 1)
+  e5dt_rows+=$(awk -v a=$a -v b=$b -v c=$c -v s=$s 'BEGIN { p = log((b - a) / (c - b)) / log(2); lim = c + (c - b) / (2 ^ p - 1);
+    printf "| %s | %.3f | %.3f | %.3f | %.2f | %.3f | %.0f %% |", s, a, b, c, p, lim, 100 * (lim - a) / lim }')$'\n'
+done
+rho_line=""
+if [ -f "$O/migrho_1.00_250/series.csv" ] && [ -f "$O/mig_1.00/series.csv" ] && [ -f "$O/migdt_1.00_2.5e-7/series.csv" ]; then
+  rho_line="Inertia check, s* = 1.0, rise over 20 ms: rho = 1000 kg/m^3 and dt = 1 us $(rise20 "$O/mig_1.00/series.csv") um; rho = 250 and dt = 0.25 us (the same nu dt) $(rise20 "$O/migrho_1.00_250/series.csv") um; rho = 1000 and dt = 0.25 us $(rise20 "$O/migdt_1.00_2.5e-7/series.csv") um."
+fi
+e5k_rows=""; declare -A VST
+for s in 0.55 0.90 1.00; do
+  d="$O/migstiff_$s"; [ -f "$d/series.csv" ] || continue
+  VST[$s]=$(awk -F, 'NR == 2 { y0 = $4 } NR > 1 && $1 <= 0.1 + 1e-9 { y = $4; t = $1 } END { printf "%.1f", 1e6 * (y - y0) / t }' "$d/series.csv")
+  red=$(awk -F, 'NR > 1 && $1 > 0.01 { r += $12; k++ } NR == 2 { r0 = $12; p0 = $6 } NR > 1 { dp = $6 / p0 - 1; if (dp < 0) dp = -dp; if (dp > pm) pm = dp }
+    END { printf "%.3f -> %.3f | %.2f %%", r0, r / k, 100 * pm }' "$d/series.csv")
+  ang=$(awk -F, 'NR > 1 && $1 > 0.01 && $1 < 0.02 { a = $10 } END { printf "%.1f", a }' "$d/series.csv")
+  e5k_rows+="| $s | ${VST[$s]} | $ang | $red |"$'\n'
+done
+stiff_order=no
+[ -n "${VST[0.55]:-}" ] && [ -n "${VST[0.90]:-}" ] && [ -n "${VST[1.00]:-}" ] &&
+  awk -v a=${VST[0.55]} -v b=${VST[0.90]} -v c=${VST[1.00]} 'BEGIN { exit !(a > b && b > c) }' && stiff_order=yes
+
 # ---- figures
 if command -v gnuplot > /dev/null; then
   frame() { printf "%s/frame_%06d.png" "$1" "$2"; }
@@ -241,6 +278,7 @@ Figures: [fig3_energy](figures/fig3_energy.png), [fig3_shapes](figures/fig3_shap
 | energy back to its minimum after the stop (Fig. 10) | largest \|E(10 ms)/E_rest - 1\| over the four cases: $e4_rec_max | $(awk -v r=$e4_rec_max 'BEGIN{print r < 0.01 ? "yes" : "no"}') |
 | migration to the centre line (3.4) | see E5 | $( [ -n "$e5_rows" ] && echo yes || echo no ) |
 | biconcave 0.1 s, ellipse 0.3 s, circle > 1 s (3.4) | $(awk -F'|' '/^\| (0.55|0.90|1.00) \| [0-9>]/ {printf "%s: %s s  ", $2, $3}' <<< "$e5_rows") | no (see E5) |
+| migration fastest for biconcave, slowest for the circle (3.4) | k = 5e-11 J/m: see the line above; k = 1e-9 J/m, um/s: 0.55: ${VST[0.55]:-?}  0.90: ${VST[0.90]:-?}  1.00: ${VST[1.00]:-?} | $stiff_order at 20x k (see E5) |
 | apparent viscosity rises with Hct (Fahraeus-Lindqvist, abstract) | mu_app/mu: ${MUAPP[0.068]:-?} (Hct 0.068), ${MUAPP[0.11]:-?} (0.11), ${MUAPP[0.27]:-?} (0.27), ${MUAPP[0.44]:-?} (0.44) | $(awk -v a=${MUAPP[0.068]:-9} -v b=${MUAPP[0.27]:-0} -v c=${MUAPP[0.11]:-9} -v d=${MUAPP[0.44]:-0} 'BEGIN{print (b > a && d > c) ? "yes" : "no"}') |
 
 ## E1 (section 3.1): rest shapes by area reduction, k_l = k_b = 3e-10 J/m
@@ -303,26 +341,53 @@ Stiffness sweep (mean migration speed over the first 0.1 s, um/s):
 $e5s_rows
 $res
 
+Time-step check: centroid rise over the first 20 ms (um) at the paper's dt and
+two halvings, the observed order and the Richardson limit dt -> 0:
+
+| s* | dt = 1 us | 0.5 us | 0.25 us | order | limit | error at 1 us |
+| --- | --- | --- | --- | --- | --- | --- |
+$e5dt_rows
+$rho_line
+
+A 20x stiffer membrane, k_l = k_b = 1e-9 J/m (k_s = 1e4 k_b), dt = 0.25 us
+(the explicit membrane forces are unstable at 1 us with this k), first 0.1 s:
+
+| s* | mean speed over the first 0.1 s (um/s) | angle at 10-20 ms (deg) | reduced area: rest -> while migrating | largest perimeter change |
+| --- | --- | --- | --- | --- |
+$e5k_rows
+Speeds ordered biconcave > ellipse > circle, as the paper's times: **$stiff_order**.
+
 **Difference from the paper.** The paper finds the biconcave cell fastest (0.1 s),
-then the ellipse (0.3 s), and the circle slowest (> 1 s). In the tables above the
-three reach the centre line at similar times. The model was not tuned to match.
-What the runs show, as far as we can establish it:
-- The result is resolved: see the resolution check (120 against 80 points per 10 um).
-- The stiffness sweep varies k by a factor 4. The biconcave cell's speed hardly
-  changes; for the ellipse and the circle, stiffer cells migrate more slowly,
-  as a deformation-driven lift should.
-- In a Stokes flow an undeformed circle does not migrate. Our s* = 1.0 cell
-  does not stay a circle at 750 1/s with k = 5e-11 J/m. The reduced-area
-  column shows it deforming into an inclined ellipse, nearly the ellipse's
-  state, and it then migrates like the ellipse. The paper's circle, which
-  needs more than 1 s, must have stayed much closer to a circle: its membrane
-  was effectively stiffer at this shear rate than the quoted 5e-13 N m in the
-  reading of SPEC.md section 3.
-- Why the biconcave cell is slower than the paper's 0.1 s is not explained by
-  these runs: its speed depends neither on k nor on the grid.
-So the paper's ordering is not reproduced. The likeliest cause is how much the
-s* = 1 cell deforms under the stated moduli. Not checked here: the paper's
-convention for the cell-to-wall distance, and what exactly it calls a circle.
+then the ellipse (0.3 s), and the circle slowest (> 1 s), "with the shapes almost
+unchanged". With k = 5e-11 J/m (SPEC.md's reading of the quoted 5e-13 N m) our
+three cells reach the centre line at similar times. The model was not tuned to
+match. What the runs show, as far as we can establish it:
+- Space: resolved (120 against 80 points per 10 um, above).
+- Time: the migration is first order in dt (the Lie splitting), and at the
+  paper's dt = 1 us it is short of its dt -> 0 limit by about the same fraction
+  for the biconcave cell and the circle (table above): the time step slows all
+  shapes alike and does not change their order.
+- Inertia plays no part: a quarter of the density with a quarter of the time
+  step (the same nu dt) gives the rise of the full density at the full step,
+  while the full density at the quarter step differs (inertia check above).
+  The dt dependence is the splitting's; the particle Reynolds number
+  rho gamma r_0^2 / mu is 0.005.
+- Stiffness: with k = 5e-11 J/m the s* = 1.0 cell does not stay a circle at
+  750 1/s: the reduced area falls from 1.00 to about 0.91, a perimeter
+  stretch of about 5 % (table at the top of this section), and the cell then
+  migrates like the ellipse. That contradicts the paper's "shapes almost
+  unchanged" and its +-0.5 % perimeter of section 3.2. With a 20x stiffer
+  membrane (second table) the circle stays round and its perimeter within
+  +-0.5 %, and its speed drops several-fold, while the biconcave cell's speed
+  hardly changes.
+So the paper's ordering follows from cells that keep their shape, which under
+our reading of the moduli needs a membrane about 20 times stiffer than
+5e-11 J/m (1e-11 N m in the paper's printed unit). We keep SPEC.md's reading
+(every other experiment agrees with it) and report the disagreement. Not
+explained: the paper's 0.1 s for the biconcave cell against our time in the
+first table; its speed changes little with k, dt or grid. Not checked here:
+the paper's convention for the cell-to-wall distance, and what exactly it
+calls a circle.
 MD
 mv VALIDATION.md.tmp VALIDATION.md
 echo "paper: wrote VALIDATION.md and $(ls $F/*.png 2>/dev/null | wc -l) figures in $F/ ($(( $(date +%s) - t0 )) s in all)"
