@@ -143,7 +143,12 @@
    * Membrane moduli (for the membrane part): J/m, per unit depth. The
      paper's "N m" are read in its CGS units, erg per cm of depth, i.e.
      100 x the printed value in J/m (5e-13 "N m" = 5e-11 J/m); as J/m they
-     would be too soft for the paper's own conservation figures.
+     would be too soft for the paper's own conservation figures. (The
+     paper's migration runs, section 3.4, behave as if about 20 x stiffer
+     still: VALIDATION.md, E5.)
+   * Time step: the Lie splitting is first order in dt; the IB forces are
+     explicit, so dt must resolve the membrane's stiffness (k = 3e-10 J/m
+     runs at dt = 1 us; 1e-9 J/m blows up at 1 us, runs at 0.25 us).
 */
 #ifndef RBC_IB_H
 #define RBC_IB_H

@@ -184,11 +184,13 @@ for s in 0.55 0.90 1.00; do
   red=$(awk -F, 'NR > 1 && $1 > 0.01 { r += $12; k++ } NR == 2 { r0 = $12; p0 = $6 } NR > 1 { dp = $6 / p0 - 1; if (dp < 0) dp = -dp; if (dp > pm) pm = dp }
     END { printf "%.3f -> %.3f | %.2f %%", r0, r / k, 100 * pm }' "$d/series.csv")
   ang=$(awk -F, 'NR > 1 && $1 > 0.01 && $1 < 0.02 { a = $10 } END { printf "%.1f", a }' "$d/series.csv")
-  e5k_rows+="| $s | ${VST[$s]} | $ang | $red |"$'\n'
+  e5k_rows+="| $s | $(rise20 "$d/series.csv") | ${VST[$s]} | $ang | $red |"$'\n'
 done
-stiff_order=no
-[ -n "${VST[0.55]:-}" ] && [ -n "${VST[0.90]:-}" ] && [ -n "${VST[1.00]:-}" ] &&
+stiff_order=no; stiff_ratios="?"
+if [ -n "${VST[0.55]:-}" ] && [ -n "${VST[0.90]:-}" ] && [ -n "${VST[1.00]:-}" ]; then
   awk -v a=${VST[0.55]} -v b=${VST[0.90]} -v c=${VST[1.00]} 'BEGIN { exit !(a > b && b > c) }' && stiff_order=yes
+  stiff_ratios=$(awk -v a=${VST[0.55]} -v b=${VST[0.90]} -v c=${VST[1.00]} 'BEGIN { printf "biconcave / ellipse %.2f, biconcave / circle %.2f", a / b, a / c }')
+fi
 
 # ---- figures
 if command -v gnuplot > /dev/null; then
@@ -225,9 +227,16 @@ set xlabel "t (s)"; set ylabel "E (J/m)"
 plot "$O/poi1_0.55/series.csv" using 1:13 every ::1 with lines lw 2 title "E", 5e-4 with impulses notitle
 set output "$F/fig11_migration.png"
 set title "Fig. 11: distance of the centroid from the centre line, 750 1/s, k = 5e-11 J/m"
-set xlabel "t (s)"; set ylabel "|y - H/2| (m)"; set logscale x
-plot for [s in "0.55 0.90 1.00"] "$O/mig_".s."/series.csv" using 1:(abs(\$4 - 10e-6)) every ::1 with lines lw 2 title "s* = ".s
+set xlabel "t (s)"; set ylabel "|y - H/2| (um)"; set logscale x
+S = "0.55 0.90 1.00"
+plot for [i=1:3] "$O/mig_".word(S,i)."/series.csv" using 1:(1e6*abs(\$4 - 10e-6)) every ::1 with lines lw 2 lc i title "s* = ".word(S,i)
 unset logscale x
+set output "$F/fig11_migration_stiff.png"
+set title "Fig. 11, k = 5e-11 J/m (lines, dt = 1 us) and 20x stiffer, 1e-9 J/m (points, dt = 0.25 us)"
+set xrange [0:0.1]
+plot for [i=1:3] "$O/mig_".word(S,i)."/series.csv" using 1:(1e6*abs(\$4 - 10e-6)) every ::1 with lines lw 2 lc i title "s* = ".word(S,i), \
+     for [i=1:3] "$O/migstiff_".word(S,i)."/series.csv" using 1:(1e6*abs(\$4 - 10e-6)) every 2::1 with points pt 7 ps 0.7 lc i title "s* = ".word(S,i).", 20x k"
+unset xrange
 GP
   for spec in "poi1_0.55 6 s*=0.55,_Hct_0.068" "poi2_0.55 7 s*=0.55,_Hct_0.27" "poi1_0.90 8 s*=0.9,_Hct_0.11" "poi2_0.90 9 s*=0.9,_Hct_0.44"; do
     set -- $spec
@@ -260,7 +269,8 @@ Figures: [fig3_energy](figures/fig3_energy.png), [fig3_shapes](figures/fig3_shap
 [fig4 biconcave](figures/fig4_biconcave.png), [fig4 ellipse](figures/fig4_ellipse.png),
 [fig5 angle](figures/fig5_angle.png), [fig5 frequency](figures/fig5_frequency.png),
 [fig6](figures/fig6_poiseuille.png), [fig7](figures/fig7_poiseuille.png), [fig8](figures/fig8_poiseuille.png),
-[fig9](figures/fig9_poiseuille.png), [fig10](figures/fig10_energy.png), [fig11](figures/fig11_migration.png).
+[fig9](figures/fig9_poiseuille.png), [fig10](figures/fig10_energy.png), [fig11](figures/fig11_migration.png),
+[fig11 stiff](figures/fig11_migration_stiff.png).
 
 ## The paper's claims (section 3) and what we measured
 
@@ -352,10 +362,11 @@ $rho_line
 A 20x stiffer membrane, k_l = k_b = 1e-9 J/m (k_s = 1e4 k_b), dt = 0.25 us
 (the explicit membrane forces are unstable at 1 us with this k), first 0.1 s:
 
-| s* | mean speed over the first 0.1 s (um/s) | angle at 10-20 ms (deg) | reduced area: rest -> while migrating | largest perimeter change |
-| --- | --- | --- | --- | --- |
+| s* | rise over the first 20 ms (um) | mean speed over the first 0.1 s (um/s) | angle at 10-20 ms (deg) | reduced area: rest -> while migrating | largest perimeter change |
+| --- | --- | --- | --- | --- | --- |
 $e5k_rows
-Speeds ordered biconcave > ellipse > circle, as the paper's times: **$stiff_order**.
+Speeds ordered biconcave > ellipse > circle, as the paper's times: **$stiff_order**;
+speed ratios $stiff_ratios (the paper's times give about 3 and more than 10).
 
 **Difference from the paper.** The paper finds the biconcave cell fastest (0.1 s),
 then the ellipse (0.3 s), and the circle slowest (> 1 s), "with the shapes almost
@@ -377,17 +388,19 @@ match. What the runs show, as far as we can establish it:
   stretch of about 5 % (table at the top of this section), and the cell then
   migrates like the ellipse. That contradicts the paper's "shapes almost
   unchanged" and its +-0.5 % perimeter of section 3.2. With a 20x stiffer
-  membrane (second table) the circle stays round and its perimeter within
-  +-0.5 %, and its speed drops several-fold, while the biconcave cell's speed
-  hardly changes.
-So the paper's ordering follows from cells that keep their shape, which under
-our reading of the moduli needs a membrane about 20 times stiffer than
-5e-11 J/m (1e-11 N m in the paper's printed unit). We keep SPEC.md's reading
-(every other experiment agrees with it) and report the disagreement. Not
-explained: the paper's 0.1 s for the biconcave cell against our time in the
-first table; its speed changes little with k, dt or grid. Not checked here:
-the paper's convention for the cell-to-wall distance, and what exactly it
-calls a circle.
+  membrane (second table) the circle stays round, its perimeter within
+  about 0.5 %, and it becomes the slowest cell, while the biconcave cell's
+  speed hardly changes: compare the rise over 20 ms with the soft cells'
+  at the same dt = 0.25 us (time-step table).
+So the circle's slowness in the paper follows from a cell that keeps its
+shape, which under our reading of the moduli needs a membrane about 20 times
+stiffer than 5e-11 J/m (1e-11 N m in the paper's printed unit). We keep
+SPEC.md's reading (every other experiment agrees with it) and report the
+disagreement. Not reproduced at any k, dt or grid we tried: the ellipse
+being much slower than the biconcave cell (speed ratio above against the
+paper's 3), and the paper's 0.1 s for the biconcave cell against our time in
+the first table. Not checked here: the paper's convention for the
+cell-to-wall distance, and what exactly it calls a circle.
 MD
 mv VALIDATION.md.tmp VALIDATION.md
 echo "paper: wrote VALIDATION.md and $(ls $F/*.png 2>/dev/null | wc -l) figures in $F/ ($(( $(date +%s) - t0 )) s in all)"
