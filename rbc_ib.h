@@ -3892,6 +3892,25 @@ static void rbc__get_arr(rbc__buf *b, double *a, size_t n)
     for (k = 0; k < n && !b->bad; ++k) a[k] = rbc__get_d(b);
 }
 
+/* the measures field by field, in declaration order (the file layout) */
+static void rbc__put_measures(rbc__buf *b, const rbc_measures *m)
+{
+    rbc__put_d(b, m->area), rbc__put_d(b, m->perimeter), rbc__put_d(b, m->reduced_area);
+    rbc__put_d(b, m->cx), rbc__put_d(b, m->cy), rbc__put_d(b, m->angle_deg);
+}
+
+static void rbc__get_measures(rbc__buf *b, rbc_measures *m)
+{
+    m->area = rbc__get_d(b), m->perimeter = rbc__get_d(b), m->reduced_area = rbc__get_d(b);
+    m->cx = rbc__get_d(b), m->cy = rbc__get_d(b), m->angle_deg = rbc__get_d(b);
+}
+
+static int rbc__measures_finite(const rbc_measures *m)
+{
+    return rbc__isfinite(m->area) && rbc__isfinite(m->perimeter) && rbc__isfinite(m->reduced_area) &&
+           rbc__isfinite(m->cx) && rbc__isfinite(m->cy) && rbc__isfinite(m->angle_deg);
+}
+
 static void rbc__put_fluid_config(rbc__buf *b, const rbc_fluid_config *c)
 {
     rbc__put_d(b, c->length), rbc__put_d(b, c->height), rbc__put_i(b, c->nx), rbc__put_i(b, c->ny);
@@ -3949,7 +3968,7 @@ RBC_IB_DEF int rbc_sim_save(const rbc_sim *s, const char *path, char *msg, size_
         rbc__put_membrane(&b, &c->m);
         rbc__put_arr(&b, c->x, 6 * nn); /* x, y, fx, fy, ux, uy */
         rbc__put_i(&b, c->spread); /* the kernel weights follow from x, y */
-        rbc__put_arr(&b, &c->state.measures.area, 6);
+        rbc__put_measures(&b, &c->state.measures);
         rbc__put_d(&b, c->state.energy.stretch), rbc__put_d(&b, c->state.energy.bend);
         rbc__put_d(&b, c->state.energy.area), rbc__put_d(&b, c->state.energy.total);
         rbc__put_d(&b, c->state.marker_deg), rbc__put_d(&b, c->marker_prev);
@@ -4135,11 +4154,11 @@ RBC_IB_DEF int rbc_sim_load(const char *path, const rbc_allocator *allocator, rb
         /* the weights of the last spread: a function of the positions, so
            recomputed (bit-identical) rather than trusted from the file */
         for (i = 0; i < m.nodes; ++i) rbc__ib_weights(f, c->x[i], c->y[i], &c->w[i]);
-        rbc__get_arr(&b, &c->state.measures.area, 6);
+        rbc__get_measures(&b, &c->state.measures);
         c->state.energy.stretch = rbc__get_d(&b), c->state.energy.bend = rbc__get_d(&b);
         c->state.energy.area = rbc__get_d(&b), c->state.energy.total = rbc__get_d(&b);
         c->state.marker_deg = rbc__get_d(&b), c->marker_prev = rbc__get_d(&b);
-        if (!b.bad && (!rbc__all_finite(&c->state.measures.area, 6) || !rbc__isfinite(c->state.energy.total) ||
+        if (!b.bad && (!rbc__measures_finite(&c->state.measures) || !rbc__isfinite(c->state.energy.total) ||
                        !rbc__isfinite(c->state.energy.stretch) || !rbc__isfinite(c->state.energy.bend) ||
                        !rbc__isfinite(c->state.energy.area) || !rbc__isfinite(c->state.marker_deg) ||
                        !(fabs(c->marker_prev) <= RBC__PI + 1e-12))) {
