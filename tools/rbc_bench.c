@@ -7,7 +7,7 @@
        steps  fluid steps timed (median reported), default 200
        ref    1: also time the banded reference solver (same run), 0: skip
    Output:
-       bench fluid_step n=N ms=<median ms per step> ref_ms=<reference or skipped>
+       bench fluid_step n=N ms=<median ms per step> ref_ms=<reference or skipped> ... min_ms=<fastest step>
              setup_ms=<create + factorization> mem_mb=<peak library allocation>
 
        bench step n=N cells=C ms=<median ms per full step> fluid_ms=<same run, no cell>
@@ -64,8 +64,10 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* median ms per step over `steps` steps (after 3 warm-up steps) */
-static int time_steps(rbc_fluid *f, int steps, double *median)
+/* median ms per step over `steps` steps (after 3 warm-up steps), and the
+   fastest step (*fastest may be NULL): the median is the figure, the
+   fastest shows how much of it is the machine's noise */
+static int time_steps(rbc_fluid *f, int steps, double *median, double *fastest)
 {
     double *t = (double *)malloc(sizeof(double) * (size_t)steps);
     int n;
@@ -79,6 +81,7 @@ static int time_steps(rbc_fluid *f, int steps, double *median)
     }
     qsort(t, (size_t)steps, sizeof(double), cmp_double);
     *median = t[steps / 2];
+    if (fastest) *fastest = t[0];
     free(t);
     return 0;
 }
@@ -143,7 +146,7 @@ int main(int argc, char **argv)
     counter cnt = {0, 0};
     rbc_allocator a;
     char msg[512], refbuf[64];
-    double t0, setup, ms, ref_ms = 0;
+    double t0, setup, ms, ms_min = 0, ref_ms = 0;
     if (argc >= 4 && strcmp(argv[1], "step") == 0)
         return bench_cells(atoi(argv[2]), atoi(argv[3]), argc > 4 ? atoi(argv[4]) : 300);
     if (argc < 3 || strcmp(argv[1], "fluid") != 0) {
@@ -161,7 +164,7 @@ int main(int argc, char **argv)
     t0 = now_ms();
     if (rbc_fluid_create(&c, &a, &f, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
     setup = now_ms() - t0;
-    if (time_steps(f, steps, &ms)) return 1;
+    if (time_steps(f, steps, &ms, &ms_min)) return 1;
     rbc_fluid_destroy(f);
     strcpy(refbuf, "skipped");
     if (ref) {
@@ -171,11 +174,11 @@ int main(int argc, char **argv)
         t0 = now_ms();
         if (rbc_fluid_create(&c, NULL, &r, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
         fprintf(stderr, "reference n=%d: factorization %.0f ms\n", n, now_ms() - t0);
-        if (time_steps(r, rsteps, &ref_ms)) return 1;
+        if (time_steps(r, rsteps, &ref_ms, NULL)) return 1;
         rbc_fluid_destroy(r);
         sprintf(refbuf, "%.3f", ref_ms);
     }
-    printf("bench fluid_step n=%d ms=%.4f ref_ms=%s setup_ms=%.1f mem_mb=%.1f\n", n, ms, refbuf, setup,
-           cnt.peak / 1048576.0);
+    printf("bench fluid_step n=%d ms=%.4f ref_ms=%s setup_ms=%.1f mem_mb=%.1f min_ms=%.4f\n", n, ms, refbuf, setup,
+           cnt.peak / 1048576.0, ms_min);
     return 0;
 }
