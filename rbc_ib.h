@@ -1648,15 +1648,18 @@ static int rbc__advect_substeps(rbc_fluid *f, const double *Vx, const double *Vy
 {
     const int nx = f->nx;
     double vmax2 = 0, vmax, cfl;
-    int k;
+    int k, bad = 0;
+    /* branch-free (vectorizes); the node is looked up only when one is bad */
     for (k = 0; k < f->nnode; ++k) {
         const double s = Vx[k] * Vx[k] + Vy[k] * Vy[k];
-        if (!(s <= 1e300)) /* NaN or Inf */
-            return rbc__fail(f, RBC_ERROR_NONFINITE,
-                             "non-finite velocity at node (i=%d, j=%d) at step %ld", k % nx, k / nx,
-                             f->nstep);
-        if (s > vmax2) vmax2 = s;
+        bad |= !(s <= 1e300); /* NaN or Inf */
+        vmax2 = s > vmax2 ? s : vmax2;
     }
+    if (bad)
+        for (k = 0; k < f->nnode; ++k)
+            if (!(Vx[k] * Vx[k] + Vy[k] * Vy[k] <= 1e300))
+                return rbc__fail(f, RBC_ERROR_NONFINITE, "non-finite velocity at node (i=%d, j=%d) at step %ld",
+                                 k % nx, k / nx, f->nstep);
     vmax = sqrt(vmax2);
     cfl = vmax * f->cfg.dt / f->h;
     {
