@@ -94,20 +94,33 @@ static void test_restart_exact(void)
     rbc_sim_destroy(c);
 }
 
+/* the bytes of a checkpoint of ckp_sim() after one step; 0 on success */
+static int good_checkpoint(unsigned char **d, long *n)
+{
+    rbc_sim *s = ckp_sim();
+    char msg[512];
+    int rc;
+    if (!s) return -1;
+    rbc_sim_step(s);
+    rc = rbc_sim_save(s, "build/ckp_good.bin", msg, sizeof msg);
+    CHECK(rc == RBC_SUCCESS, "%s", msg);
+    rbc_sim_destroy(s);
+    return rc != RBC_SUCCESS || read_file("build/ckp_good.bin", d, n) != 0;
+}
+
 /* A truncated, bit-flipped, wrong-version or wrong-endian checkpoint is
    refused with a message, never a crash or a half-loaded simulation. */
 static void test_restart_bad_files(void)
 {
-    rbc_sim *s = ckp_sim(), *o;
+    rbc_sim *o;
     unsigned char *d = NULL, *e;
     long n = 0, cut;
     char msg[512];
     int rc, k, refused = 0, trials = 0;
-    if (!s) return;
-    rbc_sim_step(s);
-    CHECK(rbc_sim_save(s, "build/ckp_good.bin", msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
-    rbc_sim_destroy(s);
-    CHECK(read_file("build/ckp_good.bin", &d, &n) == 0, "read");
+    if (good_checkpoint(&d, &n)) {
+        CHECK(0, "set-up");
+        return;
+    }
     e = (unsigned char *)malloc((size_t)n);
     for (cut = 0; cut < n; cut += n / 37 + 1) { /* truncations */
         write_file("build/ckp_bad.bin", d, cut);
@@ -167,20 +180,19 @@ static void ckp_put_double(unsigned char *e, long at, double v)
    rbc_sim_step loop for ever (found by make fuzz). */
 static void test_restart_bad_values(void)
 {
-    rbc_sim *s = ckp_sim(), *o;
+    rbc_sim *o;
     unsigned char *d = NULL, *e;
     long n = 0;
     char msg[512];
-    const double bad[4] = {1e300, -4.0, 0.0, 0.0};
     int k, rc;
-    if (!s) return;
-    rbc_sim_step(s);
-    CHECK(rbc_sim_save(s, "build/ckp_good.bin", msg, sizeof msg) == RBC_SUCCESS, "%s", msg);
-    rbc_sim_destroy(s);
-    CHECK(read_file("build/ckp_good.bin", &d, &n) == 0, "read");
+    if (good_checkpoint(&d, &n)) {
+        CHECK(0, "set-up");
+        return;
+    }
     e = (unsigned char *)malloc((size_t)n);
     for (k = 0; k < 5; ++k) {
-        double v = k < 2 ? bad[k] : k == 2 ? strtod("nan", NULL) : strtod("inf", NULL);
+        /* marker_prev huge, below -pi, NaN, Inf; then marker_deg Inf */
+        const double v = k == 0 ? 1e300 : k == 1 ? -4.0 : k == 2 ? strtod("nan", NULL) : strtod("inf", NULL);
         memcpy(e, d, (size_t)n);
         /* the payload ends with the last cell's marker_deg, marker_prev */
         ckp_put_double(e, n - 4 - (k == 4 ? 16 : 8), v);
