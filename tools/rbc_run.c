@@ -243,6 +243,13 @@ run:
                     fclose(series);
                     snprintf(ck, sizeof ck, "%s/last_good.ckp", p.out);
                     fprintf(stderr, "rbc_run: %s: %s (data so far in %s)\n", rbc_result_string(rc), rbc_sim_message(sim), spath);
+                    if (rc == RBC_ERROR_MEMBRANE_FOLDED || rc == RBC_ERROR_MEMBRANE_SELF_INTERSECTING ||
+                        rc == RBC_ERROR_NONFINITE)
+                        /* the membrane forces are explicit in time: a stiff membrane needs a small dt */
+                        fprintf(stderr,
+                                "rbc_run: hint: the membrane forces are explicit; with kl = %g, kb = %g J/m try a smaller "
+                                "dt than %g s (3e-10 J/m runs at 1e-6 s, 1e-9 J/m at 2.5e-7 s)\n",
+                                p.kl, p.kb, p.dt);
                     if (rbc_sim_save(sim, ck, msg, sizeof msg) == RBC_SUCCESS)
                         fprintf(stderr, "rbc_run: the last good state (t = %g s) is in %s (restart=%s)\n", rbc_sim_time(sim), ck, ck);
                     else
