@@ -41,6 +41,9 @@ t0=$(date +%s)
   for s in 0.50 0.55 0.60 0.70 0.80 0.90 0.95; do
     pic=0; [ $s = 0.55 ] || [ $s = 0.90 ] && pic=1
     echo "shear_$s case=shear s_star=$s t_end=0.03 every=200 vtk=0 png=$pic png_width=700"; done
+  # E3 time-step check: the same at dt = 0.5 us
+  for s in 0.55 0.90; do
+    echo "sheardt_$s case=shear s_star=$s dt=5e-7 t_end=0.03 every=400 vtk=0 png=0"; done
   # E4: Poiseuille, Re 0.17, flow stopped at 0.5 ms; one cell in 20 x 10 um, two in 10 x 10 um
   for s in 0.55 0.90; do
     echo "poi1_$s case=poiseuille s_star=$s t_end=10e-3 every=250 vtk=0 png=1 png_width=600"
@@ -121,6 +124,13 @@ for s in 0.50 0.55 0.60 0.70 0.80 0.90 0.95; do
   e3_da=$(awk -v a=$e3_da -v b=${cons% *} 'BEGIN{print (b > a ? b : a)}')
   if [ $s = 0.95 ]; then e3_dp095=${cons#* }; else e3_dp09=$(awk -v a=$e3_dp09 -v b=${cons#* } 'BEGIN{print (b > a ? b : a)}'); fi
 done
+e3dt_line=""
+for s in 0.55 0.90; do
+  [ -f "$O/shear_$s/series.csv" ] && [ -f "$O/sheardt_$s/series.csv" ] || continue
+  e3dt_line+=$(paste -d, <(tail -n 1 "$O/shear_$s/series.csv") <(tail -n 1 "$O/sheardt_$s/series.csv") |
+    awk -F, -v s=$s -v n=$(head -1 "$O/shear_$s/series.csv" | awk -F, '{print NF}') '{ printf "s* = %s: angle %.2f / %.2f deg, node 0 turned %.1f / %.1f deg; ", s, $10, $(n + 10), $11, $(n + 11) }')
+done
+[ -n "$e3dt_line" ] && e3dt_line="Time-step check at 30 ms, dt = 1 us / 0.5 us: ${e3dt_line%; }."
 : > "$O/freq.dat"; e3f_rows=""
 for g in 250 500 750 1000 1500; do
   d="$O/freq_$g"; [ -f "$d/series.csv" ] || continue
@@ -320,6 +330,8 @@ paper's Fig. 5 gives magnitudes.
 | s* (500 1/s, 30 ms) | angle (deg) | max area change | max perimeter change |
 | --- | --- | --- | --- |
 $e3_rows
+$e3dt_line
+
 Frequency (23 cP, s* = 0.55, k = 3e-10 J/m; whole turns of node 0 after the angle settles):
 
 | shear rate (1/s) | f (Hz) | f / shear rate | angle (deg) |
