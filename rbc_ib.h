@@ -3334,9 +3334,9 @@ static void rbc__cmap(double t, unsigned char *c)
 /* 3x5 glyphs for the colour-bar labels: "0123456789.-e+m/s" */
 static void rbc__text(rbc__img *im, int x, int y, const char *str, int scale, const unsigned char *c)
 {
-    static const char *chars = "0123456789.-e+m/s "; /* e drawn as E */
+    static const char *chars = "0123456789.-e+m/s "; /* e drawn as E; m, s lower case */
     static const unsigned short g[18] = {0x7B6F, 0x2C97, 0x73E7, 0x73CF, 0x5BC9, 0x79CF, 0x79EF, 0x7249, 0x7BEF,
-                                         0x7BCF, 0x0002, 0x01C0, 0x79A7, 0x05D0, 0x0BED, 0x12A4, 0x388E, 0x0000};
+                                         0x7BCF, 0x0002, 0x01C0, 0x79A7, 0x05D0, 0x0FED, 0x12A4, 0x070E, 0x0000};
     for (; *str; ++str, x += 4 * scale) {
         const char *p = strchr(chars, *str);
         int r, q, a, b;
