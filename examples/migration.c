@@ -2,7 +2,9 @@
    5 um above the bottom wall of a 20 x 20 um Couette box at 750 1/s (walls
    at +-7.5 mm/s) drifts toward the centre line. Prints the distance from
    the centre line every 10 ms up to 0.2 s (about 2 minutes) and writes
-   migration.csv (t, cx, cy) and migration.png.
+   migration.csv (t, cx, cy) and migration.png. The drift is first order in
+   dt (about 20 % slow at the paper's 1 us) and depends on how much the cell
+   deforms: VALIDATION.md, E5, has the time-step and stiffness checks.
 
    Build (from the repository top):
        cc -O3 -march=native -I. examples/migration.c -o migration -llapack -lblas -lz -lm
