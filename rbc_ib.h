@@ -829,8 +829,10 @@ static void rbc__bfly(int p, double *const *in, double *const *out, const double
 
 /* Transform the n elements in x; element e has its real row at x + 2 ld e
    and its imaginary row ld further, m <= ld values each; y is scratch of the
-   same size. inverse = 0: exp(-i...), 1: exp(+i...), unnormalized. */
-static void rbc__fft_run(const rbc__fft *f, double *x, double *y, int m, int ld, int inverse)
+   same size. inverse = 0: exp(-i...), 1: exp(+i...), unnormalized. The
+   passes ping-pong between x and y: the result is in the returned buffer
+   (y after an odd number of passes), x and y both overwritten. */
+static double *rbc__fft_run_pp(const rbc__fft *f, double *x, double *y, int m, int ld, int inverse)
 {
     double *src = x, *dst = y, *tmp;
     double *in[8], *out[8];
@@ -876,8 +878,9 @@ static void rbc__fft_run(const rbc__fft *f, double *x, double *y, int m, int ld,
         src = dst;
         dst = tmp;
     }
-    if (src != x) memcpy(x, src, el * (size_t)f->n * sizeof(double));
+    return src;
 }
+
 
 /* >>band_solves ------------------------------------------------------------
    Factorizations come from LAPACK (dpttrf, zpbtrf) once per run. The solves
@@ -1326,7 +1329,7 @@ static int rbc__proj_factor_fast(rbc_fluid *f)
 static int rbc__proj_solve_fast(rbc_fluid *f, double *rhs_psi)
 {
     const int ncx = f->ncx, ncy = f->ncy, nmode = ncx / 2 + 1;
-    double *z = f->zbuf[0], *y = f->zbuf[1];
+    double *z = f->zbuf[0], *a, *b, *r;
     int I, J, k;
     for (I = 0; I < ncx; ++I) {
         double *zr = z + (size_t)2 * ncy * I, *zi = zr + ncy;
@@ -1335,32 +1338,34 @@ static int rbc__proj_solve_fast(rbc_fluid *f, double *rhs_psi)
             zi[J] = 0.0;
         }
     }
-    rbc__fft_run(&f->fft_coarse, z, y, ncy, ncy, 0);
-    /* modes 0..ncx/2 into [J][re/im][k] (scratch y), swept together, back */
+    /* the spectrum lands in a (zbuf[0] or [1]); b is the other buffer */
+    a = rbc__fft_run_pp(&f->fft_coarse, z, f->zbuf[1], ncy, ncy, 0);
+    b = a == z ? f->zbuf[1] : z;
+    /* modes 0..ncx/2 into [J][re/im][k] (in b), swept together, back */
     for (J = 0; J < ncy; ++J)
         for (k = 0; k < nmode; ++k) {
-            y[(size_t)2 * nmode * J + k] = z[(size_t)2 * ncy * k + J];
-            y[(size_t)2 * nmode * J + nmode + k] = z[(size_t)2 * ncy * k + ncy + J];
+            b[(size_t)2 * nmode * J + k] = a[(size_t)2 * ncy * k + J];
+            b[(size_t)2 * nmode * J + nmode + k] = a[(size_t)2 * ncy * k + ncy + J];
         }
-    y[0] = y[nmode] = 0.0; /* mode 0, the pinned node */
-    rbc__chol5_sweep_modes(ncy, nmode, y, f->proj_u, f->proj_u + f->proj_ustride, f->proj_u + 2 * f->proj_ustride,
+    b[0] = b[nmode] = 0.0; /* mode 0, the pinned node */
+    rbc__chol5_sweep_modes(ncy, nmode, b, f->proj_u, f->proj_u + f->proj_ustride, f->proj_u + 2 * f->proj_ustride,
                            f->proj_u + 3 * f->proj_ustride, f->proj_invd);
     for (k = 0; k < nmode; ++k)
         for (J = 0; J < ncy; ++J) {
-            z[(size_t)2 * ncy * k + J] = y[(size_t)2 * nmode * J + k];
-            z[(size_t)2 * ncy * k + ncy + J] = y[(size_t)2 * nmode * J + nmode + k];
+            a[(size_t)2 * ncy * k + J] = b[(size_t)2 * nmode * J + k];
+            a[(size_t)2 * ncy * k + ncy + J] = b[(size_t)2 * nmode * J + nmode + k];
         }
     for (k = nmode; k < ncx; ++k) {
-        double *zr = z + (size_t)2 * ncy * k, *zi = zr + ncy;
-        const double *cr = z + (size_t)2 * ncy * (ncx - k), *ci = cr + ncy;
+        double *zr = a + (size_t)2 * ncy * k, *zi = zr + ncy;
+        const double *cr = a + (size_t)2 * ncy * (ncx - k), *ci = cr + ncy;
         for (J = 0; J < ncy; ++J) {
             zr[J] = cr[J];
             zi[J] = -ci[J];
         }
     }
-    rbc__fft_run(&f->fft_coarse, z, y, ncy, ncy, 1);
+    r = rbc__fft_run_pp(&f->fft_coarse, a, b, ncy, ncy, 1);
     for (I = 0; I < ncx; ++I) {
-        const double *zr = z + (size_t)2 * ncy * I;
+        const double *zr = r + (size_t)2 * ncy * I;
         for (J = 0; J < ncy; ++J) rhs_psi[J * ncx + I] = zr[J] / ncx;
     }
     return RBC_SUCCESS;
@@ -1884,28 +1889,28 @@ static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv
                 }
             }
         }
-        rbc__fft_run(&f->fft_fine, A, Bs, jb, JB, 0);
-        rbc__block_to_spec(A, z + (size_t)2 * nx * j0, nx, jb);
+        rbc__block_to_spec(rbc__fft_run_pp(&f->fft_fine, A, Bs, jb, JB, 0), z + (size_t)2 * nx * j0, nx, jb);
         rbc__ldl_forward(j0, j0 + jb, nx, mu, z, f->diff_invd);
     }
     for (j0 = ((m - 1) / JB) * JB; j0 >= 0; j0 -= JB) {
         const int jb = m - j0 < JB ? m - j0 : JB;
         rbc__ldl_backward(j0, j0 + jb, m, nx, mu, z, f->diff_invd);
         rbc__spec_to_block(z + (size_t)2 * nx * j0, A, nx, jb);
-        rbc__fft_run(&f->fft_fine, A, Bs, jb, JB, 1);
         {
+            /* the inverse transform ends in A or in its scratch Bs */
+            const double *RBC__RESTRICT X = rbc__fft_run_pp(&f->fft_fine, A, Bs, jb, JB, 1);
             double *RBC__RESTRICT u = f->u + (size_t)(j0 + 1) * nx, *RBC__RESTRICT v = f->v + (size_t)(j0 + 1) * nx;
             if (jb == JB) {
                 for (i = 0; i < nx; ++i)
                     for (j = 0; j < JB; ++j) {
-                        u[(size_t)j * nx + i] = A[(size_t)2 * JB * i + j] * inv;
-                        v[(size_t)j * nx + i] = A[(size_t)2 * JB * i + JB + j] * inv;
+                        u[(size_t)j * nx + i] = X[(size_t)2 * JB * i + j] * inv;
+                        v[(size_t)j * nx + i] = X[(size_t)2 * JB * i + JB + j] * inv;
                     }
             } else {
                 for (i = 0; i < nx; ++i)
                     for (j = 0; j < jb; ++j) {
-                        u[(size_t)j * nx + i] = A[(size_t)2 * JB * i + j] * inv;
-                        v[(size_t)j * nx + i] = A[(size_t)2 * JB * i + JB + j] * inv;
+                        u[(size_t)j * nx + i] = X[(size_t)2 * JB * i + j] * inv;
+                        v[(size_t)j * nx + i] = X[(size_t)2 * JB * i + JB + j] * inv;
                     }
             }
         }

@@ -2,6 +2,14 @@
    every butterfly (4, 2, 3, 5, a generic prime, a prime above the pointer
    table) and batch sizes that are not multiples of a vector width. */
 
+/* the transform with its result in x (the library's callers take it
+   wherever the passes leave it) */
+static void fft_in_x(const rbc__fft *f, double *x, double *y, int m, int inverse)
+{
+    const double *r = rbc__fft_run_pp(f, x, y, m, m, inverse);
+    if (r != x) memcpy(x, r, sizeof(double) * 2 * (size_t)m * (size_t)f->n);
+}
+
 static void test_fft_matches_dft(void)
 {
     static const int lengths[] = {1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 15, 16, 20, 22, 49, 67, 80, 96, 160, 134};
@@ -22,7 +30,7 @@ static void test_fft_matches_dft(void)
         for (inv = 0; inv < 2; ++inv) {
             const double sg = inv ? 1.0 : -1.0;
             memcpy(x, x0, sizeof(double) * 2 * m * n);
-            rbc__fft_run(&f, x, y, m, m, inv);
+            fft_in_x(&f, x, y, m, inv);
             for (k = 0; k < n; ++k)
                 for (b = 0; b < m; ++b) {
                     /* direct sum in long double: the reference */
@@ -40,8 +48,8 @@ static void test_fft_matches_dft(void)
         }
         /* round trip: inverse(forward(x)) = n x */
         memcpy(x, x0, sizeof(double) * 2 * m * n);
-        rbc__fft_run(&f, x, y, m, m, 0);
-        rbc__fft_run(&f, x, y, m, m, 1);
+        fft_in_x(&f, x, y, m, 0);
+        fft_in_x(&f, x, y, m, 1);
         for (k = 0; k < 2 * m * n; ++k) rt = fmax(rt, fabs(x[k] / n - x0[k]));
         /* FFT error grows like eps log n; 1e-14 relative leaves a margin of ~10 */
         CHECK(err <= 1e-14 * (scale + 1.0), "n=%d: max error %.3g (scale %.3g)", n, err, scale);
