@@ -2275,6 +2275,19 @@ RBC_IB_DEF rbc_membrane rbc_membrane_init(int nodes, double radius, double k, do
     return m;
 }
 
+/* signed area by the shoelace formula relative to node 0 (the same area,
+   fewer cancelling digits); positive for a counter-clockwise polygon */
+static double rbc__polygon_area(int n, const double *x, const double *y)
+{
+    double s = 0;
+    int i;
+    for (i = 0; i < n; ++i) {
+        const int j = i + 1 == n ? 0 : i + 1;
+        s += (x[i] - x[0]) * (y[j] - y[0]) - (x[j] - x[0]) * (y[i] - y[0]);
+    }
+    return 0.5 * s;
+}
+
 static int rbc__membrane_terms(const rbc_membrane *m, const double *x, const double *y, double *fx, double *fy,
                                rbc_energy *e, int terms, int *bad_node)
 {
@@ -2330,13 +2343,8 @@ static int rbc__membrane_terms(const rbc_membrane *m, const double *x, const dou
             }
         }
     if (terms & RBC__TERM_AREA) {
-        /* shoelace relative to node 0: the same area, fewer cancelling digits */
-        double s = 0, g;
-        for (i = 0; i < n; ++i) {
-            const int j = i + 1 == n ? 0 : i + 1;
-            s += (x[i] - x[0]) * (y[j] - y[0]) - (x[j] - x[0]) * (y[i] - y[0]);
-        }
-        s *= 0.5;
+        const double s = rbc__polygon_area(n, x, y);
+        double g;
         Ea = 0.5 * m->ks * ((s - m->area_rest) / m->area_rest) * ((s - m->area_rest) / m->area_rest);
         g = m->ks * (s - m->area_rest) / (m->area_rest * m->area_rest);
         if (fx)
@@ -3057,14 +3065,10 @@ RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
             if (si >= 0)
                 rbc__format(s->msg, sizeof s->msg, "step %ld: cell %d: springs %d-%d and %d-%d cross", s->nstep + 1, ci,
                             si, (si + 1) % n, sj, (sj + 1) % n);
-            else {
-                double A2 = 0;
-                for (i = 0; i < n; ++i)
-                    A2 += c->xn[i] * c->yn[(i + 1) % n] - c->xn[(i + 1) % n] * c->yn[i];
+            else
                 rbc__format(s->msg, sizeof s->msg,
                             "step %ld: cell %d: the membrane is turned inside out or degenerate (signed area %g m^2)",
-                            s->nstep + 1, ci, 0.5 * A2);
-            }
+                            s->nstep + 1, ci, rbc__polygon_area(n, c->xn, c->yn));
             return rc;
         }
     }
@@ -3497,6 +3501,16 @@ static int rbc__vtk_compress(const rbc__mem *mem, rbc__vtkarr *a)
     return rbc__deflate(mem, a->z, &a->zlen, (const unsigned char *)a->data, len);
 }
 
+/* compress the n arrays; on failure the message names the writer */
+static int rbc__vtk_compress_all(const rbc__mem *mem, rbc__vtkarr *a, int count, const char *who, char *msg, size_t n)
+{
+    int k, rc = RBC_SUCCESS;
+    for (k = 0; k < count && rc == RBC_SUCCESS; ++k) rc = rbc__vtk_compress(mem, &a[k]);
+    if (rc == RBC_ERROR_OUT_OF_MEMORY) rbc__format(msg, n, "%s: out of memory", who);
+    else if (rc != RBC_SUCCESS) rbc__format(msg, n, "%s: zlib deflate failed", who);
+    return rc;
+}
+
 static int rbc__little_endian(void)
 {
     const unsigned int one = 1;
@@ -3614,7 +3628,7 @@ RBC_IB_DEF int rbc_write_vti(const rbc_sim *s, const char *path, char *msg, size
     a[1].name = "pressure", a[1].ncomp = 1, a[1].data = P;
     a[2].name = "vorticity", a[2].ncomp = 1, a[2].data = O;
     for (k = 0; k < 3; ++k) a[k].count = (size_t)(f->nx + 1) * (f->ny + 1);
-    for (k = 0; k < 3 && rc == RBC_SUCCESS; ++k) rc = rbc__vtk_compress(&s->mem, &a[k]);
+    rc = rbc__vtk_compress_all(&s->mem, a, 3, "rbc_write_vti", msg, n);
     if (rc == RBC_SUCCESS) rc = rbc__out_open(&o, path, 1, msg, n);
     if (rc == RBC_SUCCESS) {
         rbc__out_printf(&o, "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"%s\" header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\">\n",
@@ -3628,10 +3642,6 @@ RBC_IB_DEF int rbc_write_vti(const rbc_sim *s, const char *path, char *msg, size
         rbc__out_printf(&o, "     </PointData>\n    </Piece>\n  </ImageData>\n");
         rbc__vtk_appended(&o, a, 3);
         rc = rbc__out_close(&o, msg, n);
-    } else if (rc == RBC_ERROR_OUT_OF_MEMORY) {
-        rbc__format(msg, n, "rbc_write_vti: out of memory");
-    } else if (rc != RBC_ERROR_IO) {
-        rbc__format(msg, n, "rbc_write_vti: compression failed");
     }
     for (k = 0; k < 3; ++k) rbc__free(&s->mem, a[k].z);
     rbc__free(&s->mem, V);
@@ -3675,7 +3685,7 @@ RBC_IB_DEF int rbc_write_vtp(const rbc_sim *s, const char *path, char *msg, size
     a[0].name = "Points", a[0].ncomp = 3, a[0].data = buf, a[0].count = np;
     a[1].name = "force", a[1].ncomp = 3, a[1].data = buf + 3 * np, a[1].count = np;
     a[2].name = "velocity", a[2].ncomp = 3, a[2].data = buf + 6 * np, a[2].count = np;
-    for (k = 0; k < 3 && rc == RBC_SUCCESS; ++k) rc = rbc__vtk_compress(&s->mem, &a[k]);
+    rc = rbc__vtk_compress_all(&s->mem, a, 3, "rbc_write_vtp", msg, n);
     if (rc == RBC_SUCCESS) rc = rbc__out_open(&o, path, 1, msg, n);
     if (rc == RBC_SUCCESS) {
         size_t base = 0, nc = 0;
@@ -3704,10 +3714,6 @@ RBC_IB_DEF int rbc_write_vtp(const rbc_sim *s, const char *path, char *msg, size
         rbc__out_printf(&o, "\n      </DataArray>\n     </Lines>\n    </Piece>\n  </PolyData>\n");
         rbc__vtk_appended(&o, a, 3);
         rc = rbc__out_close(&o, msg, n);
-    } else if (rc == RBC_ERROR_OUT_OF_MEMORY) {
-        rbc__format(msg, n, "rbc_write_vtp: out of memory");
-    } else if (rc != RBC_ERROR_IO) {
-        rbc__format(msg, n, "rbc_write_vtp: compression failed");
     }
     for (k = 0; k < 3; ++k) rbc__free(&s->mem, a[k].z);
     rbc__free(&s->mem, buf);
