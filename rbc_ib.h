@@ -113,6 +113,7 @@
        rbc_sim_fluid_const(sim), rbc_sim_allocator(sim),
        rbc_sim_cell_count/_nodes/_state(sim, ...), rbc_sim_time, rbc_sim_message
        rbc_polygon_parachute, rbc_polygon_distance   (E4 measures)
+       rbc_curve_distance                   shape difference of two node chains
        rbc_sim_body_count/_kind/_nodes/_forces/_velocities/_state(sim, ...)
                                             every immersed body, any kind
      files and checkpoints (all written as NAME.tmp, then renamed)
@@ -276,7 +277,7 @@ typedef enum rbc_result {
 /* Allocation callbacks. Either function may be NULL to use RBC_MALLOC/RBC_FREE.
    Everything a fluid or simulation allocates goes through them, its file
    writers and zlib's work memory included; rbc_relax uses the allocator in
-   its config, rbc_write_png (no object) RBC_MALLOC. */
+   its config, rbc_write_png and rbc_curve_distance (no object) RBC_MALLOC. */
 typedef struct rbc_allocator {
     void *(*alloc)(size_t size, void *user);
     void (*free)(void *ptr, void *user);
@@ -436,6 +437,18 @@ RBC_IB_DEF double rbc_polygon_parachute(int n, const double *x, const double *y)
    onto A's (shape difference without the translation), m */
 RBC_IB_DEF double rbc_polygon_distance(int na, const double *xa, const double *ya, int nb, const double *xb,
                                        const double *yb);
+/* Distance between the smooth curves that two chains of nodes sample, after
+   moving B's centroid onto A's: the largest distance from a node of either
+   chain to the trigonometric interpolant through the other's nodes (by node
+   index), m. Unlike rbc_polygon_distance it does not see where along the
+   curve the nodes sit: two chains that sample one curve at points shifted
+   along it differ by the chords' sagitta l^2 kappa/8 as polygons (~4e-3 r0
+   for a biconcave cell of 76 nodes) but by ~1e-5 r0 here. For smooth,
+   evenly spaced chains; O(na nb) work (32 samples per node), so for shapes
+   of up to a few thousand nodes. NaN for NULL, n < 3 or a degenerate
+   polygon. */
+RBC_IB_DEF double rbc_curve_distance(int na, const double *xa, const double *ya, int nb, const double *xb,
+                                     const double *yb);
 /* (ox, oy) = the shape (x, y) moved so that its centroid is at (cx, cy) and
    its long axis at angle_deg to the x axis (e.g. a rest shape from
    rbc_relax, ready for rbc_sim_add_cell). ox may not alias x. */
@@ -3227,6 +3240,53 @@ RBC_IB_DEF double rbc_polygon_distance(int na, const double *xa, const double *y
     return d;
 }
 
+/* Trigonometric interpolation of a closed chain of n nodes in its index t:
+   z(t) = sum_k z_k D(t - k), D the periodic Dirichlet kernel of order n
+   (for even n the Nyquist term split evenly: D(s) = sin(pi s)/(n tan(pi s/n));
+   for odd n, sin(pi s)/(n sin(pi s/n))), exact at the nodes. */
+static double rbc__dirichlet(int n, double s)
+{
+    const double a = RBC__PI * s / n, sa = sin(a);
+    if (fabs(sa) < 1e-14) return 1.0;
+    return sin(RBC__PI * s) / (n * ((n % 2) ? sa : tan(a)));
+}
+
+/* largest distance from a node of A to B's interpolant (B shifted by dx,
+   dy), the interpolant drawn as a polygon of 32 points per node of B: its
+   chords lie within (l/32)^2 kappa/8 of the curve (~4e-6 r0 for 76 nodes) */
+static double rbc__nodes_to_curve(int na, const double *xa, const double *ya, int nb, const double *xb,
+                                  const double *yb, double dx, double dy)
+{
+    enum { SAMPLES = 32 };
+    const int m = nb * SAMPLES;
+    double worst = 0;
+    int i, q, k;
+    double *cx = (double *)RBC_MALLOC(2 * (size_t)m * sizeof(double)), *cy = cx + m;
+    if (!cx) return NAN;
+    for (q = 0; q < m; ++q) {
+        const double t = (double)q / SAMPLES;
+        double sx = dx, sy = dy;
+        for (k = 0; k < nb; ++k) {
+            const double w = rbc__dirichlet(nb, t - k);
+            sx += w * xb[k], sy += w * yb[k];
+        }
+        cx[q] = sx, cy[q] = sy;
+    }
+    for (i = 0; i < na; ++i) worst = fmax(worst, rbc__point_polygon(xa[i], ya[i], m, cx, cy, 0, 0));
+    RBC_FREE(cx);
+    return worst;
+}
+
+RBC_IB_DEF double rbc_curve_distance(int na, const double *xa, const double *ya, int nb, const double *xb,
+                                     const double *yb)
+{
+    rbc_measures ma, mb;
+    if (rbc_polygon_measures(na, xa, ya, &ma) != RBC_SUCCESS || rbc_polygon_measures(nb, xb, yb, &mb) != RBC_SUCCESS)
+        return NAN;
+    return fmax(rbc__nodes_to_curve(na, xa, ya, nb, xb, yb, ma.cx - mb.cx, ma.cy - mb.cy),
+                rbc__nodes_to_curve(nb, xb, yb, na, xa, ya, mb.cx - ma.cx, mb.cy - ma.cy));
+}
+
 static double rbc__orient(double ax, double ay, double bx, double by, double cx, double cy)
 {
     return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
@@ -3674,10 +3734,13 @@ static int rbc__relax_dynamics(const rbc_relax_config *c, double *x, double *y, 
    minimum), the areas to 1e-8 s_e. The shapes agree only up to a rigid
    rotation: the dynamics' long axis lies at an angle set by round-off
    (-44, 73, 53, -57, -44, 55 degrees for s* = 0.5 ... 0.9), the
-   minimizer's along x. With both long axes turned onto x the Hausdorff
-   distance is 0.8e-3 to 2.6e-3 r0; the rest is the dynamics' own
-   incompleteness along the nearly free mode that slides the nodes along
-   the contour (their shape is not mirror-symmetric to 1e-3 ... 2.2e-3 r0).
+   minimizer's along x. With both long axes turned onto x the two chains
+   sample the same curve: rbc_curve_distance 8.9e-6, 8.1e-6, 9.8e-6 r0 at
+   s* = 0.55, 0.7, 0.9. Their nodes sit at different places along it (the
+   mode that slides the nodes along the contour is nearly free: the
+   energies agree to 1e-13 when the dynamics run to tol = 1e-13, and the
+   node positions still differ), so as polygons they differ by the chords'
+   sagitta, rbc_polygon_distance 1.4e-3 ... 2.5e-3 r0.
    Cost: O(N) per iteration (the Hessian, ~2 band factorizations of
    ~2N 9^2 flops, ~2 energy evaluations), ~60 us at N = 76; ~100
    iterations at s* = 0.55, ~5-8 ms (the dense Cholesky of order 2N
@@ -5862,6 +5925,7 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
 
 /*
    Revision history
+     next   rbc_curve_distance (shapes compared as curves, not node chains).
      0.2.0  the Lie step as named stages with one force hook (rbc_fluid_step
             and rbc_sim_step share it); immersed bodies behind a per-kind
             table (the membrane the first kind); checkpoint version 2 (kind

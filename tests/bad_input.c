@@ -691,6 +691,9 @@ static void c_polygon_distance_null(void)
     v = rbc_polygon_distance(8, NULL, y, 8, x, y);
     EXPECT(v != v, "rbc_polygon_distance(NULL xa) = %g, expected NaN", v);
     note("rbc_polygon_distance(NULL xa) = %g", v);
+    v = rbc_curve_distance(8, x, NULL, 8, x, y);
+    EXPECT(v != v, "rbc_curve_distance(NULL ya) = %g, expected NaN", v);
+    note("rbc_curve_distance(NULL ya) = %g", v);
     v = rbc_polygon_distance(8, x, y, 2, x, y);
     EXPECT(v != v, "rbc_polygon_distance(nb = 2) = %g, expected NaN", v);
     note("rbc_polygon_distance(nb = 2) = %g", v);

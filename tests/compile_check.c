@@ -91,7 +91,8 @@ int main(void)
                 rbc_polygon_measures(n, nx_, ny_, &me);
                 printf("bodies %d (%s), parachute %g, distance %g, allocator %p, fluid %p\n", rbc_sim_body_count(s),
                        rbc_sim_body_kind(s, 0), rbc_polygon_parachute(n, nx_, ny_),
-                       rbc_polygon_distance(n, nx_, ny_, n, nx_, ny_), (void *)(size_t)(al.alloc != NULL),
+                       rbc_polygon_distance(n, nx_, ny_, n, nx_, ny_) + rbc_curve_distance(n, nx_, ny_, n, nx_, ny_),
+                       (void *)(size_t)(al.alloc != NULL),
                        (const void *)rbc_sim_fluid_const(s));
                 ro.marker_node = 0;
                 rbc_render_png_ex(s, "build/cc_ex.png", 200, 120, &ro, msg, sizeof msg);

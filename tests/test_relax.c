@@ -8,6 +8,44 @@ static void relax_align(const double *x, const double *y, double *ox, double *oy
     rbc_polygon_place(76, x, y, 0, 0, 0, ox, oy);
 }
 
+/* rbc_curve_distance against exact answers:
+   - one ellipse (a = 2, b = 1) sampled by 64 nodes at parameters
+     2 pi k/64 and at 2 pi (k + 0.3)/64: the same curve (x, y are
+     trigonometric polynomials of degree 1 in k, so the interpolant is
+     exact), and the distance is the sampling's chord sagitta, at most
+     (pi b/(64 32))^2 kappa_max/8 ~ 1e-6 a; as polygons they differ by the
+     node chords' sagitta, ~ (pi b/64)^2 kappa_max/8 ~ 1e-3 a. Bound 1e-5 a
+     for the curve, > 5e-4 a for the polygons (the test must tell them
+     apart).
+   - concentric circles of radii 1 and 1.01 (48 and 40 nodes): the curve
+     distance is 0.01 to the sampling's sagitta (~1e-5 * 1), within 1e-4.
+   - symmetric in its arguments to rounding, and 0 against itself (to
+     rounding: 1e-14 a). */
+static void test_curve_distance(void)
+{
+    double xa[64], ya[64], xb[64], yb[64], xc[48], yc[48], xd[40], yd[40], d, dp, dba;
+    int k;
+    for (k = 0; k < 64; ++k) {
+        const double t = 2 * RBC__PI * k / 64, u = 2 * RBC__PI * (k + 0.3) / 64;
+        xa[k] = 2 * cos(t), ya[k] = sin(t);
+        xb[k] = 2 * cos(u), yb[k] = sin(u);
+    }
+    for (k = 0; k < 48; ++k) xc[k] = cos(2 * RBC__PI * k / 48), yc[k] = sin(2 * RBC__PI * k / 48);
+    for (k = 0; k < 40; ++k) xd[k] = 1.01 * cos(2 * RBC__PI * k / 40), yd[k] = 1.01 * sin(2 * RBC__PI * k / 40);
+    d = rbc_curve_distance(64, xa, ya, 64, xb, yb);
+    dba = rbc_curve_distance(64, xb, yb, 64, xa, ya);
+    dp = rbc_polygon_distance(64, xa, ya, 64, xb, yb);
+    NOTE("ellipse shifted by 0.3 node: curve distance %.2e a, as polygons %.2e a; circles 1 and 1.01: %.6f",
+         d / 2, dp / 2, rbc_curve_distance(48, xc, yc, 40, xd, yd));
+    CHECK(d <= 1e-5 * 2, "same ellipse: curve distance %.3g a", d / 2);
+    CHECK(dp >= 5e-4 * 2, "same ellipse as polygons %.3g a: the test cannot tell the two apart", dp / 2);
+    CHECK(fabs(d - dba) <= 1e-14 * 2, "not symmetric: %.17g vs %.17g", d, dba);
+    CHECK(rbc_curve_distance(64, xa, ya, 64, xa, ya) <= 1e-14 * 2, "not 0 against itself: %.3g a",
+          rbc_curve_distance(64, xa, ya, 64, xa, ya) / 2);
+    CHECK(fabs(rbc_curve_distance(48, xc, yc, 40, xd, yd) - 0.01) <= 1e-4, "circles 1 and 1.01: %.6f",
+          rbc_curve_distance(48, xc, yc, 40, xd, yd));
+}
+
 /* At s* = 0.55 (biconcave) and 0.9 (convex): the minimizer's shape and
    energy are the dynamics'. Tolerances:
    - energy 1e-6 relative: the dynamics stop when the mechanical energy
@@ -16,10 +54,17 @@ static void relax_align(const double *x, const double *y, double *ox, double *oy
    - shape: the dynamics leave the circle (a critical point of the
      symmetric chain) in a direction set by round-off, so their long axis
      is at a random angle; the shapes are compared after turning both long
-     axes onto x. What is left (measured 2.5e-3 r0 at 0.55, 1.4e-3 r0 at
-     0.9) is the dynamics' own incompleteness along the nearly free mode
-     that slides the nodes along the contour: their shape is not mirror
-     symmetric to 2.2e-3 r0 either. Hence 4e-3 r0, not 1e-3 r0.
+     axes onto x. The two chains sample one curve with their nodes at
+     different places along it (sliding the nodes along the contour is a
+     nearly free mode: run to tol = 1e-13 the dynamics' energy equals the
+     minimizer's to 1.4e-13 and the nodes still differ). So the shape is
+     compared as curves, rbc_curve_distance (nodes against the other's
+     trigonometric interpolant): measured 8.9e-6 r0 at 0.55, 9.8e-6 r0 at
+     0.9, from the interpolant's sampling (~4e-6 r0) and the dynamics'
+     ~2e-9 E short of the minimum. Bound 1e-4 r0: ten times the measured,
+     ten times under the 1e-3 r0 asked for. As polygons they differ by the
+     chords' sagitta l0^2 kappa/8 (measured 2.5e-3, 1.4e-3 r0): noted, not
+     a test.
    - area: both methods minimize the same penalty Gamma_s, which leaves
      s/s_e - 1 ~ 1.5e-5; the two agree on it to 1e-6.
    - stationarity (no constraint to project on: the area is a penalty, so
@@ -45,14 +90,15 @@ static void test_relax_minimize(void)
         CHECK(rbc_relax(&c, xm, ym, &rm, hist, 400, &nh, msg, sizeof msg) == RBC_SUCCESS, "minimize: %s", msg);
         relax_align(xd, yd, ad, ad + 76);
         relax_align(xm, ym, am, am + 76);
-        haus = rbc_polygon_distance(76, ad, ad + 76, 76, am, am + 76);
+        haus = rbc_curve_distance(76, ad, ad + 76, 76, am, am + 76);
         rbc_polygon_measures(76, xd, yd, &md);
         rbc_polygon_measures(76, xm, ym, &mm);
         rbc_membrane_forces(&c.membrane, xm, ym, fx, fy, &e);
         for (i = 0; i < 76; ++i) fmaxv = fmax(fmaxv, hypot(fx[i], fy[i]));
-        NOTE("s* = %.2f: %ld Newton iterations vs %ld steps; E_min/E_dyn - 1 = %.2e; Hausdorff (axes aligned) %.2e r0, "
-             "unaligned %.2f r0; area/s_e - 1 = %.3e (dynamics %.3e); max|F| l0/E = %.1e; last lambda^2/2 = %.1e E",
+        NOTE("s* = %.2f: %ld Newton iterations vs %ld steps; E_min/E_dyn - 1 = %.2e; curve distance (axes aligned) %.2e r0, "
+             "as polygons %.2e r0, unaligned %.2f r0; area/s_e - 1 = %.3e (dynamics %.3e); max|F| l0/E = %.1e; last lambda^2/2 = %.1e E",
              stars[k], rm.steps, rd.steps, rm.energy.total / rd.energy.total - 1, haus / r0,
+             rbc_polygon_distance(76, ad, ad + 76, 76, am, am + 76) / r0,
              rbc_polygon_distance(76, xd, yd, 76, xm, ym) / r0, mm.area / c.membrane.area_rest - 1,
              md.area / c.membrane.area_rest - 1, fmaxv * c.membrane.l0 / e.total,
              nh > 0 ? hist[3 * (nh - 1) + 2] / e.total : -1.0);
@@ -60,7 +106,7 @@ static void test_relax_minimize(void)
               stars[k], rm.energy.total, rd.energy.total);
         CHECK(fabs(e.total - rm.energy.total) <= 1e-14 * e.total, "reported energy %.15e vs %.15e", rm.energy.total,
               e.total);
-        CHECK(haus <= 4e-3 * r0, "s* = %.2f: Hausdorff %.3g r0", stars[k], haus / r0);
+        CHECK(haus <= 1e-4 * r0, "s* = %.2f: curve distance %.3g r0", stars[k], haus / r0);
         CHECK(fabs(mm.area - md.area) <= 1e-6 * c.membrane.area_rest, "s* = %.2f: area %.9g vs %.9g of s_e", stars[k],
               mm.area / c.membrane.area_rest, md.area / c.membrane.area_rest);
         CHECK(fmaxv * c.membrane.l0 <= 1e-10 * e.total, "s* = %.2f: not stationary, max|F| l0/E = %.3g", stars[k],
@@ -139,5 +185,5 @@ static void test_relax_sizes(void)
 }
 
 #define RELAX_TESTS                                                                                                  \
-    {"relax_minimize_vs_dynamics", test_relax_minimize}, {"relax_settings", test_relax_settings},                   \
+    {"curve_distance", test_curve_distance}, {"relax_minimize_vs_dynamics", test_relax_minimize}, {"relax_settings", test_relax_settings},                   \
         {"relax_sizes", test_relax_sizes},

@@ -15,7 +15,8 @@
        bench step n=N cells=C ms=<median ms per full step> fluid_ms=<same run, no cell>
              overhead_pct=<(ms - fluid_ms)/fluid_ms>
        bench relax s_star=S ms=<median ms of rbc_relax, RBC_RELAX_MINIMIZE, over runs (7)> min_ms=<the fastest>
-             hausdorff_r0=<distance to the dynamics' shape, long axes aligned, / r0>
+             hausdorff_r0=<distance to the dynamics' shape, long axes aligned, / r0:
+             rbc_curve_distance; polygon_r0= the same as polygons>
              energy_rel=<E_min/E_dyn - 1> iterations=<Newton> dyn_ms=<one dynamics run>
        bench add_cell nodes=N ms=<rbc_sim_add_cell of an N-node circle, r = 2.8 um,
              in the default sim config> (default N = 1e6; the O(N^2) crossing
@@ -168,8 +169,10 @@ static int bench_relax(double s_star, int runs)
     /* the dynamics' long axis is at an angle set by round-off: align both */
     rbc_polygon_place(76, xd, yd, 0, 0, 0, a, a + 76);
     rbc_polygon_place(76, x, y, 0, 0, 0, b, b + 76);
-    printf("bench relax s_star=%.2f ms=%.3f min_ms=%.3f hausdorff_r0=%.3e energy_rel=%.3e iterations=%ld dyn_ms=%.0f\n",
-           s_star, t[runs / 2], t[0], rbc_polygon_distance(76, a, a + 76, 76, b, b + 76) / c.membrane.radius,
+    printf("bench relax s_star=%.2f ms=%.3f min_ms=%.3f hausdorff_r0=%.3e polygon_r0=%.3e energy_rel=%.3e "
+           "iterations=%ld dyn_ms=%.0f\n",
+           s_star, t[runs / 2], t[0], rbc_curve_distance(76, a, a + 76, 76, b, b + 76) / c.membrane.radius,
+           rbc_polygon_distance(76, a, a + 76, 76, b, b + 76) / c.membrane.radius,
            rm.energy.total / rd.energy.total - 1, rm.steps, dyn_ms);
     return 0;
 }
