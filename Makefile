@@ -230,6 +230,7 @@ bench: $(B)/rbc_bench
 	  else $(B)/rbc_bench fluid $$n 200 1; fi; \
 	done
 	@for c in 1 4 16; do $(B)/rbc_bench step 160 $$c 300; done
+	@$(B)/rbc_bench step 160 1 300 order2
 	@$(B)/rbc_bench add_cell nodes=1000000
 	@$(B)/rbc_bench relax 0.55 7
 

@@ -17,7 +17,8 @@
    Layout of the implementation (search for ">>name"): >>fluid, >>mesh,
    >>projection (16), >>advection (17), >>diffusion (18) and >>lie, the
    step that strings them together with one force hook between (16) and
-   (17); >>membrane (the spring chain), >>relax, >>ib (the transfer (8),
+   (17); >>order2 (the second-order step: incremental pressure,
+   Crank-Nicolson, midpoint immersed boundary); >>membrane (the spring chain), >>relax, >>ib (the transfer (8),
    (11), (12)), >>bodies (one table of functions per kind of immersed body;
    >>membrane_body is the first kind), >>sim (the coupled step);
    >>checkpoint; >>output (the writers, which read the simulation through
@@ -289,6 +290,14 @@ typedef enum rbc_solver {
     RBC_SOLVER_BANDED = 1 /* reference: one banded Cholesky of the 2-D system */
 } rbc_solver;
 
+/* The time step (>>lie, >>order2). */
+typedef enum rbc_scheme {
+    RBC_SCHEME_LIE = 0,   /* the paper's Lie splitting, first order (default)      */
+    RBC_SCHEME_ORDER2 = 1 /* Strang-ordered sub-steps, Crank-Nicolson viscous step
+                             with the incremental pressure, midpoint immersed
+                             boundary: second order in dt                         */
+} rbc_scheme;
+
 /* Fluid configuration. Get the defaults from rbc_fluid_config_init(); zero is
    a legal value for several fields, so there is no "zero means default". */
 typedef struct rbc_fluid_config {
@@ -305,6 +314,7 @@ typedef struct rbc_fluid_config {
     int solver;               /* an rbc_solver: RBC_SOLVER_FFT (default)    */
     double cfl_max;           /* advection sub-step CFL bound, (0, 0.7]  (0.5) */
     int max_substeps;         /* more than this is RBC_ERROR_CFL   (1000) */
+    int scheme;               /* an rbc_scheme          (RBC_SCHEME_LIE) */
 } rbc_fluid_config;
 
 /* Statistics of the last step (Basilisk style: solvers report, not print). */
@@ -909,9 +919,10 @@ static void rbc__put_fluid_config(rbc__buf *b, const rbc_fluid_config *c)
     rbc__put_d(b, c->wall_speed_bottom), rbc__put_d(b, c->wall_speed_top);
     rbc__put_d(b, c->body_force_x), rbc__put_d(b, c->body_force_y);
     rbc__put_i(b, c->solver), rbc__put_d(b, c->cfl_max), rbc__put_i(b, c->max_substeps);
+    rbc__put_i(b, c->scheme); /* version 3 on */
 }
 
-static void rbc__get_fluid_config(rbc__buf *b, rbc_fluid_config *c)
+static void rbc__get_fluid_config(rbc__buf *b, rbc_fluid_config *c, unsigned version)
 {
     *c = rbc_fluid_config_init();
     c->length = rbc__get_d(b), c->height = rbc__get_d(b);
@@ -920,6 +931,7 @@ static void rbc__get_fluid_config(rbc__buf *b, rbc_fluid_config *c)
     c->wall_speed_bottom = rbc__get_d(b), c->wall_speed_top = rbc__get_d(b);
     c->body_force_x = rbc__get_d(b), c->body_force_y = rbc__get_d(b);
     c->solver = (int)rbc__get_i(b), c->cfl_max = rbc__get_d(b), c->max_substeps = (int)rbc__get_i(b);
+    if (version >= 3) c->scheme = (int)rbc__get_i(b);
 }
 
 /* >>fft ------------------------------------------------------------------
@@ -1334,6 +1346,9 @@ struct rbc_fluid {
     double *fx, *fy;    /* user/IB force density at fine nodes, N/m^3           */
     double *up, *vp;    /* u' of (16), the field the nodes move with (11)       */
     double *mu_tri;     /* viscosity per fine triangle, or NULL: cfg.viscosity */
+    double dt_diff;     /* the backward-Euler step the diffusion factors are for:
+                           cfg.dt (Lie), cfg.dt/2 (order 2: Crank-Nicolson)   */
+    double *o2[6];      /* order 2 work: IB force density, load, midpoint       */
     double *w[8];       /* fine work arrays                                     */
     double *advect_tb;  /* advection corner contributions, 2 rows x 8 x nx      */
     double *proj_cs;    /* divergence corner sums, 4 x coarse squares           */
@@ -1382,12 +1397,15 @@ RBC_IB_DEF rbc_fluid_config rbc_fluid_config_init(void)
     c.solver = RBC_SOLVER_FFT;
     c.cfl_max = 0.5;
     c.max_substeps = 1000;
+    c.scheme = RBC_SCHEME_LIE;
     return c;
 }
 
 
 static int rbc__check_config(const rbc_fluid_config *c, char *msg, size_t n)
 {
+    RBC__REQUIRE(c->scheme == RBC_SCHEME_LIE || c->scheme == RBC_SCHEME_ORDER2,
+                 "rbc_fluid_config.scheme = %d: must be RBC_SCHEME_LIE (0) or RBC_SCHEME_ORDER2 (1)", c->scheme);
     RBC__REQUIRE(rbc__isfinite(c->length) && c->length > 0,
                  "rbc_fluid_config.length = %g m: must be finite and > 0", c->length);
     RBC__REQUIRE(rbc__isfinite(c->height) && c->height > 0,
@@ -1789,23 +1807,34 @@ static void rbc__set_walls(rbc_fluid *f, double *u, double *v)
    Contract: reads u, v and the wall speeds; writes u' into the named
    buffers f->up, f->vp and psi into f->cwork (for the pressure commit).
    The state (u, v, p, t) is not changed. */
-static int rbc__stage_projection(rbc_fluid *f)
+/* (u, v) <- the projection of (u, v) with the walls set to g, in place;
+   psi into f->cwork. Uses f->w[6], f->w[7]. */
+static int rbc__project_in_place(rbc_fluid *f, double *u, double *v)
 {
     double *psi = f->cwork;
     int rc;
-    memcpy(f->up, f->u, (size_t)f->nnode * sizeof(double));
-    memcpy(f->vp, f->v, (size_t)f->nnode * sizeof(double));
-    rbc__set_walls(f, f->up, f->vp);
-    rbc__apply_div(f, f->up, f->vp, psi);
+    rbc__set_walls(f, u, v);
+    rbc__apply_div(f, u, v, psi);
     rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__proj_solve_fast(f, psi) : rbc__proj_solve_ref(f, psi);
     if (rc != RBC_SUCCESS) return rc;
-    rbc__grad_op(f, psi, f->up, f->vp, 1); /* u' = u~ - B0^T psi */
+    rbc__grad_op(f, psi, u, v, 1); /* u' = u~ - B0^T psi */
     return RBC_SUCCESS;
+}
+
+static int rbc__stage_projection(rbc_fluid *f)
+{
+    memcpy(f->up, f->u, (size_t)f->nnode * sizeof(double));
+    memcpy(f->vp, f->v, (size_t)f->nnode * sizeof(double));
+    return rbc__project_in_place(f, f->up, f->vp);
 }
 
 /* Commit of (16): p^{n+1} = -(rho h^2/dt) psi, shifted to zero mean in the
    trapezoidal rule of T_2h. Reads psi (f->cwork), writes p. */
-static void rbc__stage_commit_pressure(rbc_fluid *f)
+static void rbc__pressure_from_psi(rbc_fluid *f, int increment);
+static void rbc__stage_commit_pressure(rbc_fluid *f) { rbc__pressure_from_psi(f, 0); }
+
+/* p = -(rho h^2/dt) psi (increment 0) or p += it (1), at zero mean */
+static void rbc__pressure_from_psi(rbc_fluid *f, int increment)
 {
     const double *psi = f->cwork;
     const double scale = -f->cfg.density * f->h * f->h / f->cfg.dt;
@@ -1819,7 +1848,10 @@ static void rbc__stage_commit_pressure(rbc_fluid *f)
         }
     }
     mean /= wsum;
-    for (k = 0; k < f->ncnode; ++k) f->p[k] = scale * (psi[k] - mean);
+    if (increment)
+        for (k = 0; k < f->ncnode; ++k) f->p[k] += scale * (psi[k] - mean);
+    else
+        for (k = 0; k < f->ncnode; ++k) f->p[k] = scale * (psi[k] - mean);
 }
 
 RBC_IB_DEF int rbc_fluid_project(rbc_fluid *f)
@@ -1956,9 +1988,9 @@ static void rbc__advect_substep(rbc_fluid *f, const double *RBC__RESTRICT Vx,
    (*rx, *ry: interior rows; the walls keep their Dirichlet values g, in phx).
    rbc__advect_by copies the result back in place. V may alias phx/phy. */
 static void rbc__advect_to(rbc_fluid *f, const double *Vx, const double *Vy, const double *phx,
-                           const double *phy, int Q, double **rx, double **ry)
+                           const double *phy, double dt, int Q, double **rx, double **ry)
 {
-    const double h = f->h, tau = f->cfg.dt / Q;
+    const double h = f->h, tau = dt / Q;
     const double cb = tau / (h * h), ca = tau * tau / (h * h);
     double *px0 = f->w[0], *py0 = f->w[1], *px1 = f->w[2], *py1 = f->w[3];
     const size_t lo = (size_t)f->nx, hi = (size_t)f->ny * f->nx; /* interior nodes */
@@ -1991,7 +2023,7 @@ static void rbc__advect_by(rbc_fluid *f, const double *Vx, const double *Vy, dou
 {
     const size_t lo = (size_t)f->nx, hi = (size_t)f->ny * f->nx;
     double *rx, *ry;
-    rbc__advect_to(f, Vx, Vy, phx, phy, Q, &rx, &ry);
+    rbc__advect_to(f, Vx, Vy, phx, phy, f->cfg.dt, Q, &rx, &ry);
     memcpy(phx + lo, rx + lo, (hi - lo) * sizeof(double));
     memcpy(phy + lo, ry + lo, (hi - lo) * sizeof(double));
 }
@@ -2003,11 +2035,12 @@ static void rbc__advect_by(rbc_fluid *f, const double *Vx, const double *Vy, dou
    RBC_ERROR_CFL) before any change. */
 typedef struct rbc__advection_plan {
     int Q;
+    double dt; /* the time advected over: cfg.dt, or cfg.dt/2 (order 2) */
     rbc_fluid_stats stats;
 } rbc__advection_plan;
 
 static int rbc__stage_advection_plan(rbc_fluid *f, const double *Vx, const double *Vy, const double *Fx,
-                                     const double *Fy, rbc__advection_plan *plan)
+                                     const double *Fy, double dt, rbc__advection_plan *plan)
 {
     rbc_fluid_stats *st = &plan->stats;
     int *Q = &plan->Q;
@@ -2034,7 +2067,8 @@ static int rbc__stage_advection_plan(rbc_fluid *f, const double *Vx, const doubl
                                  k % nx, k / nx, gx[k], gy[k], f->nstep + 1);
         }
     vmax = sqrt(vmax2);
-    cfl = vmax * f->cfg.dt / f->h;
+    plan->dt = dt;
+    cfl = vmax * dt / f->h;
     {
         /* the 1e-12 keeps an exact multiple (CFL 5 at 0.5) from rounding up;
            compared as a double, so a huge speed cannot overflow the int */
@@ -2063,7 +2097,7 @@ static void rbc__stage_advection(rbc_fluid *f, const rbc__advection_plan *plan, 
     *upp = f->up;
     *vpp = f->vp;
     if (plan->stats.max_speed > 0.0) {
-        rbc__advect_to(f, f->up, f->vp, f->up, f->vp, plan->Q, &rx, &ry);
+        rbc__advect_to(f, f->up, f->vp, f->up, f->vp, plan->dt, plan->Q, &rx, &ry);
         *upp = rx;
         *vpp = ry;
     }
@@ -2075,7 +2109,7 @@ RBC_IB_DEF int rbc_fluid_advect(rbc_fluid *f)
     int rc;
     if (!f) return RBC_ERROR_INVALID_ARGUMENT;
     f->msg[0] = 0;
-    if ((rc = rbc__stage_advection_plan(f, f->u, f->v, NULL, NULL, &plan)) != RBC_SUCCESS) return rc;
+    if ((rc = rbc__stage_advection_plan(f, f->u, f->v, NULL, NULL, f->cfg.dt, &plan)) != RBC_SUCCESS) return rc;
     f->stats = plan.stats;
     if (f->stats.max_speed > 0.0) rbc__advect_by(f, f->u, f->v, f->u, f->v, plan.Q);
     return RBC_SUCCESS;
@@ -2094,7 +2128,7 @@ RBC_IB_DEF int rbc_fluid_advect(rbc_fluid *f)
 static int rbc__diff_factor_fast(rbc_fluid *f)
 {
     const int nx = f->nx, m = f->ny - 1, nmode = nx / 2 + 1;
-    const double alpha = f->cfg.density * f->h * f->h / f->cfg.dt, mu = f->cfg.viscosity;
+    const double alpha = f->cfg.density * f->h * f->h / f->dt_diff, mu = f->cfg.viscosity;
     const rbc__lint n = m;
     int k, j;
     for (k = 0; k < nmode; ++k) {
@@ -2126,7 +2160,7 @@ static void rbc__diff_rhs(const rbc_fluid *f, const double *su, const double *sv
                           size_t istride, size_t jstride)
 {
     const int nx = f->nx, ny = f->ny, T = 16; /* tiles keep a strided transpose in L1 */
-    const double alpha = f->cfg.density * f->h * f->h / f->cfg.dt, mu = f->cfg.viscosity;
+    const double alpha = f->cfg.density * f->h * f->h / f->dt_diff, mu = f->cfg.viscosity;
     const double h2 = f->h * f->h;
     const double gxb = h2 * f->cfg.body_force_x, gyb = h2 * f->cfg.body_force_y;
     int i, j, ib, jb;
@@ -2240,10 +2274,11 @@ RBC__INLINE void rbc__spec_to_block(const double *RBC__RESTRICT z, double *RBC__
         }
 }
 
-static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy)
+static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy,
+                                double *ou, double *ov)
 {
     const int nx = f->nx, ny = f->ny, m = ny - 1, JB = RBC__DIFF_BLOCK;
-    const double alpha = f->cfg.density * f->h * f->h / f->cfg.dt, mu = f->cfg.viscosity;
+    const double alpha = f->cfg.density * f->h * f->h / f->dt_diff, mu = f->cfg.viscosity;
     const double h2 = f->h * f->h, inv = 1.0 / nx;
     const double gxb = h2 * f->cfg.body_force_x, gyb = h2 * f->cfg.body_force_y;
     double *z = f->zbuf[0];                               /* spectrum [j][re/im][k]  */
@@ -2287,7 +2322,7 @@ static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv
         {
             /* the inverse transform ends in A or in its scratch Bs */
             const double *RBC__RESTRICT X = rbc__fft_run_pp(&f->fft_fine, A, Bs, jb, JB, 1);
-            double *RBC__RESTRICT u = f->u + (size_t)(j0 + 1) * nx, *RBC__RESTRICT v = f->v + (size_t)(j0 + 1) * nx;
+            double *RBC__RESTRICT u = ou + (size_t)(j0 + 1) * nx, *RBC__RESTRICT v = ov + (size_t)(j0 + 1) * nx;
             if (jb == JB) {
                 for (i = 0; i < nx; ++i)
                     for (j = 0; j < JB; ++j) {
@@ -2314,7 +2349,7 @@ static int rbc__diff_factor_ref(rbc_fluid *f)
 {
     const int nx = f->nx, ny = f->ny, kd = f->ref_diff_kd;
     const rbc__lint n = (rbc__lint)nx * (ny - 1), lkd = kd, ldab = kd + 1;
-    const double alpha = f->cfg.density * f->h * f->h / f->cfg.dt, mu = f->cfg.viscosity;
+    const double alpha = f->cfg.density * f->h * f->h / f->dt_diff, mu = f->cfg.viscosity;
     double *ab = f->ref_diff_ab;
     /* h*grad(lambda) on L (a,b,d) and U (a,d,c) */
     static const double gL[3][2] = {{-1, 0}, {1, -1}, {0, 1}};
@@ -2354,7 +2389,8 @@ static int rbc__diff_factor_ref(rbc_fluid *f)
     return RBC_SUCCESS;
 }
 
-static int rbc__diff_solve_ref(rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy)
+static int rbc__diff_solve_ref(rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy,
+                               double *ou, double *ov)
 {
     const int nx = f->nx, ny = f->ny;
     const rbc__lint n = (rbc__lint)nx * (ny - 1), kd = f->ref_diff_kd, ldab = kd + 1, nrhs = 2;
@@ -2364,8 +2400,8 @@ static int rbc__diff_solve_ref(rbc_fluid *f, const double *su, const double *sv,
     dpbtrs_("U", &n, &kd, &nrhs, f->ref_diff_ab, &ldab, b, &n, &info, 1);
     if (info != 0)
         return rbc__fail(f, RBC_ERROR_LAPACK, "dpbtrs failed (info = %d) for the reference diffusion", (int)info);
-    memcpy(f->u + nx, b, (size_t)n * sizeof(double));
-    memcpy(f->v + nx, b + n, (size_t)n * sizeof(double));
+    memcpy(ou + nx, b, (size_t)n * sizeof(double));
+    memcpy(ov + nx, b + n, (size_t)n * sizeof(double));
     return RBC_SUCCESS;
 }
 
@@ -2464,6 +2500,10 @@ RBC_IB_DEF int rbc_fluid_set_viscosity_field(rbc_fluid *f, const double *mu_tri)
         f->mu_tri = NULL;
         return RBC_SUCCESS;
     }
+    if (f->cfg.scheme == RBC_SCHEME_ORDER2)
+        return rbc__fail(f, RBC_ERROR_INVALID_ARGUMENT,
+                         "rbc_fluid_set_viscosity_field: not with scheme RBC_SCHEME_ORDER2 in this version (its "
+                         "explicit remainder would make the step first order); use RBC_SCHEME_LIE");
     for (k = 0; k < n; ++k)
         if (!(mu_tri[k] > 0 && mu_tri[k] <= f->cfg.viscosity))
             return rbc__fail(f, RBC_ERROR_INVALID_ARGUMENT,
@@ -2493,8 +2533,8 @@ static int rbc__stage_diffusion(rbc_fluid *f, const double *su, const double *sv
         rbc__viscosity_remainder(f, su, sv);
         fx = f->w[6], fy = f->w[7];
     }
-    rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f, su, sv, fx, fy)
-                                           : rbc__diff_solve_ref(f, su, sv, fx, fy);
+    rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f, su, sv, fx, fy, f->u, f->v)
+                                           : rbc__diff_solve_ref(f, su, sv, fx, fy, f->u, f->v);
     if (rc != RBC_SUCCESS) return rc;
     rbc__set_walls(f, f->u, f->v);
     return RBC_SUCCESS;
@@ -2559,6 +2599,20 @@ static rbc__grid rbc__fluid_grid(const rbc_fluid *f)
     return g;
 }
 
+/* the view of the step being made: u', the force density, dt, n + 1 */
+static rbc__lie_view rbc__step_view(rbc_fluid *f)
+{
+    rbc__lie_view view;
+    view.grid = rbc__fluid_grid(f);
+    view.up = f->up;
+    view.vp = f->vp;
+    view.fx = f->fx;
+    view.fy = f->fy;
+    view.dt = f->cfg.dt;
+    view.step = f->nstep + 1;
+    return view;
+}
+
 static int rbc__lie_step(rbc_fluid *f, rbc__force_hook hook, void *ctx)
 {
     rbc__advection_plan plan;
@@ -2566,16 +2620,9 @@ static int rbc__lie_step(rbc_fluid *f, rbc__force_hook hook, void *ctx)
     int rc;
     f->msg[0] = 0;
     if ((rc = rbc__stage_projection(f)) != RBC_SUCCESS) return rc; /* (16) */
-    if ((rc = rbc__stage_advection_plan(f, f->up, f->vp, f->fx, f->fy, &plan)) != RBC_SUCCESS) return rc;
+    if ((rc = rbc__stage_advection_plan(f, f->up, f->vp, f->fx, f->fy, f->cfg.dt, &plan)) != RBC_SUCCESS) return rc;
     if (hook) {
-        rbc__lie_view view;
-        view.grid = rbc__fluid_grid(f);
-        view.up = f->up;
-        view.vp = f->vp;
-        view.fx = f->fx;
-        view.fy = f->fy;
-        view.dt = f->cfg.dt;
-        view.step = f->nstep + 1;
+        const rbc__lie_view view = rbc__step_view(f);
         if ((rc = hook(ctx, &view)) != RBC_SUCCESS) return rc; /* (11), (12), (20), (8) */
     }
     f->stats = plan.stats;
@@ -2587,10 +2634,148 @@ static int rbc__lie_step(rbc_fluid *f, rbc__force_hook hook, void *ctx)
     return RBC_SUCCESS;
 }
 
+/* >>order2 ---------------------------------------------------------------
+   RBC_SCHEME_ORDER2: one step t^n -> t^{n+1} that is second order in dt.
+   Why the Lie step is first order here, and not only by its splitting
+   error: its diffusion solve (alpha + mu K) u = alpha u'' + h^2 f, alpha =
+   rho h^2/dt, is followed by the projection of the next step, so a steady
+   flow satisfies u = P (alpha + mu K)^{-1} (alpha u + h^2 f), which is the
+   discrete Stokes solution only in the limit alpha >> mu K (Chorin's
+   projection: its steady state depends on dt). At the cell scale
+   mu dt k^2/rho ~ 1 at dt = 1 us, so this is the error the migration sees
+   (it depends on rho/dt, not on dt alone: docs/MODEL.md). The cure is the
+   incremental pressure-correction (van Kan 1986; Guermond, Minev & Shen,
+   Comput. Methods Appl. Mech. Engrg. 195, 2006), whose steady state is the
+   coupled one for any dt, with a Crank-Nicolson viscous step. The immersed
+   boundary is advanced by the midpoint rule with a fluid predictor, as in
+   Lai & Peskin (J. Comput. Phys. 160, 2000) and Griffith & Peskin
+   (J. Comput. Phys. 208, 2005): the force is spread and the velocity
+   interpolated at the midpoint X*. With S spreading (8), S* interpolation
+   (11), P the projection (16), G p = B_0^T p the pressure's load and
+   alpha = rho h^2/dt:
+
+     predictor (backward Euler over dt/2, L-stable):
+       (a) f^n = S(X^n) F(X^n);  w_p = (2 alpha + mu K)^{-1} (2 alpha u^n + h^2 f^n + G p^{n-1/2})
+           X* = X^n + dt/2 S*(X^n) P w_p                                      (12)
+     corrector (Strang: half advection, Crank-Nicolson, half advection):
+       (b) f* = S(X*) F(X*);  u_a = u^n advected over dt/2 by itself      (17)
+       (c) rho (u~ - u_a)/dt + mu K (u~ + u_a)/2 = h^2 f* + G p^{n-1/2},
+           as w = (2 alpha + mu K)^{-1} (2 alpha u_a + h^2 f* + G p), u~ = 2 w - u_a
+       (d) u-bar = P w (the midpoint velocity, discretely divergence-free);
+           P u~ by (16) with psi:  p^{n+1/2} = p^{n-1/2} - (rho h^2/dt) psi
+       (e) X^{n+1} = X^n + dt S*(X*) u-bar
+       (f) u^{n+1} = P u~ advected over dt/2 by itself                    (17)
+
+   A steady flow with steady forces has psi = 0, u~ = u_a = u: then (c) is
+   mu K u = h^2 f + B_0^T p, B u = 0, the coupled discrete Stokes problem,
+   whatever dt (tested). Both viscous solves use one factorization, that of
+   backward Euler over dt/2. The predictor is the fluid's own (not the last
+   step's midpoint velocity, which would halve the explicit membrane's
+   stability bound: on x' = -lambda x it is stable for lambda dt < 1 only,
+   this one, like the Lie step, for lambda dt < 2), and backward Euler
+   damps the stiff modes that Crank-Nicolson leaves in u^n (amplification
+   (alpha - mu lambda/2)/(alpha + mu lambda/2), near -1 at the grid scale).
+   The pressure reported is p^{n+1/2}; the node forces and energies are
+   those at X^{n+1}. Cost: three projections, two viscous solves, two half
+   advections, three interpolations and two spreadings per step, about
+   twice the Lie step's (measured in make bench).
+   The step is transactional as (>>lie): every check (the predictor's and
+   the corrector's, CFL of both half advections) is made before the
+   commit, and the bodies' force density is rebuilt from zero each step in
+   a work array (the user's rbc_fluid_force_x/_y is added to it, never
+   written). The public sub-steps keep their meaning with the factors of
+   this scheme: rbc_fluid_diffuse makes a backward-Euler step of dt/2. */
+typedef struct rbc__order2_hooks {
+    /* spread: the bodies' forces at X^n into view.fx, fy; predict: move to
+       X* with view.up over view.dt = dt/2 and spread there; correct: move
+       to X^{n+1} with view.up (u-bar) interpolated at X*, over dt */
+    rbc__force_hook spread, predict, correct;
+    void *ctx;
+} rbc__order2_hooks;
+
+/* w = (2 alpha + mu K)^{-1} (2 alpha (ax, ay) + h^2 (lx, ly) + G p) into
+   (wu, wv) with the walls g; (lx, ly) gets G p/h^2 added. Uses up, vp. */
+static int rbc__order2_viscous(rbc_fluid *f, const double *ax, const double *ay, double *lx, double *ly, double *wu,
+                               double *wv)
+{
+    const size_t lo = (size_t)f->nx, hi = (size_t)f->ny * f->nx;
+    const double ih2 = 1.0 / (f->h * f->h);
+    size_t k;
+    int rc;
+    rbc__grad_op(f, f->p, f->up, f->vp, 0); /* G p into (up, vp) as scratch */
+    for (k = lo; k < hi; ++k) lx[k] += f->up[k] * ih2, ly[k] += f->vp[k] * ih2;
+    rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f, ax, ay, lx, ly, wu, wv)
+                                           : rbc__diff_solve_ref(f, ax, ay, lx, ly, wu, wv);
+    if (rc != RBC_SUCCESS) return rc;
+    rbc__set_walls(f, wu, wv);
+    return RBC_SUCCESS;
+}
+
+/* the step's force density (bodies' + user's) into (fbx, fby) and a copy
+   into the load (lx, ly); hook (may be NULL) spreads the bodies' part */
+static int rbc__order2_forces(rbc_fluid *f, rbc__force_hook hook, void *ctx, rbc__lie_view *view)
+{
+    const size_t n = (size_t)f->nnode;
+    double *fbx = f->o2[0], *fby = f->o2[1];
+    size_t k;
+    int rc;
+    memset(fbx, 0, n * sizeof(double));
+    memset(fby, 0, n * sizeof(double));
+    if (hook && (rc = hook(ctx, view)) != RBC_SUCCESS) return rc;
+    for (k = 0; k < n; ++k) fbx[k] += f->fx[k], fby[k] += f->fy[k];
+    memcpy(f->o2[2], fbx, n * sizeof(double));
+    memcpy(f->o2[3], fby, n * sizeof(double));
+    return RBC_SUCCESS;
+}
+
+static int rbc__order2_step(rbc_fluid *f, const rbc__order2_hooks *hk)
+{
+    const size_t lo = (size_t)f->nx, hi = (size_t)f->ny * f->nx;
+    const double dt = f->cfg.dt;
+    double *wu = f->o2[4], *wv = f->o2[5], *ax = f->u, *ay = f->v, *rx, *ry;
+    void *ctx = hk ? hk->ctx : NULL;
+    rbc__advection_plan pa, pb;
+    rbc__lie_view view = rbc__step_view(f);
+    size_t k;
+    int rc;
+    f->msg[0] = 0;
+    view.fx = f->o2[0], view.fy = f->o2[1];
+    view.up = wu, view.vp = wv, view.dt = 0.5 * dt;
+    if (hk) { /* (a) the predictor */
+        if ((rc = rbc__order2_forces(f, hk->spread, ctx, &view)) != RBC_SUCCESS) return rc;
+        if ((rc = rbc__order2_viscous(f, f->u, f->v, f->o2[2], f->o2[3], wu, wv)) != RBC_SUCCESS) return rc;
+        if ((rc = rbc__project_in_place(f, wu, wv)) != RBC_SUCCESS) return rc;
+    }
+    if ((rc = rbc__order2_forces(f, hk ? hk->predict : NULL, ctx, &view)) != RBC_SUCCESS) return rc; /* (b) */
+    if ((rc = rbc__stage_advection_plan(f, f->u, f->v, f->o2[0], f->o2[1], 0.5 * dt, &pa)) != RBC_SUCCESS) return rc;
+    if (pa.stats.max_speed > 0.0) rbc__advect_to(f, f->u, f->v, f->u, f->v, 0.5 * dt, pa.Q, &ax, &ay);
+    if ((rc = rbc__order2_viscous(f, ax, ay, f->o2[2], f->o2[3], wu, wv)) != RBC_SUCCESS) return rc; /* (c) */
+    for (k = lo; k < hi; ++k) f->up[k] = 2 * wu[k] - ax[k], f->vp[k] = 2 * wv[k] - ay[k];      /* u~ */
+    if ((rc = rbc__project_in_place(f, wu, wv)) != RBC_SUCCESS) return rc;                        /* (d) */
+    if ((rc = rbc__project_in_place(f, f->up, f->vp)) != RBC_SUCCESS) return rc;                  /* psi kept */
+    if ((rc = rbc__stage_advection_plan(f, f->up, f->vp, NULL, NULL, 0.5 * dt, &pb)) != RBC_SUCCESS) return rc;
+    if (hk) { /* (e) */
+        view.dt = dt;
+        if ((rc = hk->correct(ctx, &view)) != RBC_SUCCESS) return rc;
+    }
+    /* -- every check has passed: commit -- */
+    f->stats = pb.stats.cfl >= pa.stats.cfl ? pb.stats : pa.stats;
+    rbc__pressure_from_psi(f, 1);
+    rx = f->up, ry = f->vp;
+    if (pb.stats.max_speed > 0.0) rbc__advect_to(f, f->up, f->vp, f->up, f->vp, 0.5 * dt, pb.Q, &rx, &ry); /* (f) */
+    memcpy(f->u + lo, rx + lo, (hi - lo) * sizeof(double));
+    memcpy(f->v + lo, ry + lo, (hi - lo) * sizeof(double));
+    rbc__set_walls(f, f->u, f->v);
+    f->nstep += 1;
+    f->t = f->nstep * dt;
+    return RBC_SUCCESS;
+}
+
 /* One step of the fluid alone (the force density as the user left it) */
 RBC_IB_DEF int rbc_fluid_step(rbc_fluid *f)
 {
     if (!f) return RBC_ERROR_INVALID_ARGUMENT;
+    if (f->cfg.scheme == RBC_SCHEME_ORDER2) return rbc__order2_step(f, NULL);
     return rbc__lie_step(f, NULL, NULL);
 }
 
@@ -2610,6 +2795,7 @@ RBC_IB_DEF void rbc_fluid_destroy(rbc_fluid *f)
     rbc__free(&mem, f->vp);
     rbc__free(&mem, f->mu_tri);
     for (i = 0; i < 8; ++i) rbc__free(&mem, f->w[i]);
+    for (i = 0; i < 6; ++i) rbc__free(&mem, f->o2[i]);
     rbc__free(&mem, f->cwork);
     rbc__free(&mem, f->advect_tb);
     rbc__free(&mem, f->proj_cs);
@@ -2667,6 +2853,7 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
     f->nnode = (cfg->ny + 1) * cfg->nx;
     f->ncnode = f->ncy * f->ncx;
     f->h = cfg->length / cfg->nx;
+    f->dt_diff = cfg->scheme == RBC_SCHEME_ORDER2 ? 0.5 * cfg->dt : cfg->dt;
     rc = RBC_ERROR_OUT_OF_MEMORY;
 #define RBC__ALLOC(ptr, count)                                   \
     do {                                                        \
@@ -2681,6 +2868,9 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
     RBC__ALLOC(f->up, f->nnode);
     RBC__ALLOC(f->vp, f->nnode);
     for (i = 0; i < 8; ++i) RBC__ALLOC(f->w[i], f->nnode);
+    if (cfg->scheme == RBC_SCHEME_ORDER2) {
+        for (i = 0; i < 6; ++i) RBC__ALLOC(f->o2[i], f->nnode);
+    }
     RBC__ALLOC(f->cwork, 2 * (size_t)f->ncnode);
     RBC__ALLOC(f->advect_tb, (size_t)2 * RBC__TB_FIELDS * f->nx);
     RBC__ALLOC(f->proj_cs, (size_t)4 * f->ncx * (f->ncy - 1));
@@ -2824,7 +3014,8 @@ RBC_IB_DEF const char *rbc_fluid_message(const rbc_fluid *f) { return f ? f->msg
 
 /* The fluid in a checkpoint (>>checkpoint): its config, then the state
    t, step, stats, u, v, p, fx, fy, and (version 2 on) i64 1 and the
-   viscosity field's 2 nx ny values, or i64 0. */
+   viscosity field's 2 nx ny values, or i64 0. The scheme (version 3 on)
+   is in the config; its state is the same (u, p: >>order2). */
 static void rbc__fluid_save(rbc__buf *b, const rbc_fluid *f)
 {
     rbc__put_fluid_config(b, &f->cfg);
@@ -4289,6 +4480,7 @@ struct rbc__body {
     rbc__ibw *w;             /* kernel weights at the current positions: those
                                 of the last spread, reused by the next
                                 interpolation (the nodes have not moved) */
+    rbc__ibw *wmid;          /* order 2: the weights at the midpoint X*  */
     int spread;              /* w valid                                  */
     rbc_cell_state state;    /* measures, energies, marker: the output   */
     union {
@@ -4534,7 +4726,8 @@ static int rbc__sim_new_body(rbc_sim *s, const rbc__body_kind *kind, int n, cons
     b->kind = kind;
     b->n = n;
     b->x = rbc__alloc_doubles(&s->mem, 12 * (size_t)n);
-    b->w = (rbc__ibw *)rbc__alloc(&s->mem, sizeof(rbc__ibw) * (size_t)n);
+    b->w = (rbc__ibw *)rbc__alloc(&s->mem, sizeof(rbc__ibw) * 2 * (size_t)n);
+    b->wmid = b->w ? b->w + n : NULL;
     if (!b->x || !b->w) {
         rbc__body_free(&s->mem, b);
         rbc__format(s->msg, sizeof s->msg, "rbc_sim_add_cell: out of memory for a cell of %d nodes", n);
@@ -4631,17 +4824,22 @@ RBC_IB_DEF int rbc_sim_add_cell(rbc_sim *s, const rbc_membrane *m, const double 
 /* (11), (12) and the kind's forces (20) into the body's proposal, with the
    checks: a node at a wall or not finite, the kind's own (a fold), and
    every check_every steps the full one (a crossing) */
+static int rbc__body_move(rbc_sim *s, rbc__body *b, int index, const rbc__lie_view *v, const rbc__ibw *wts);
 static int rbc__body_propose(rbc_sim *s, rbc__body *b, int index, const rbc__lie_view *v)
+{
+    return rbc__body_move(s, b, index, v, b->spread ? b->w : NULL);
+}
+
+/* X_new = X + dt U, U = view.up interpolated with the weights wts (NULL:
+   those at X), into the proposal; the forces there and the checks */
+static int rbc__body_move(rbc_sim *s, rbc__body *b, int index, const rbc__lie_view *v, const rbc__ibw *wts)
 {
     const double dt = v->dt, H = v->grid.height;
     int i, rc;
     for (i = 0; i < b->n; ++i) {
         rbc__ibw w;
-        const rbc__ibw *wp = &b->w[i];
-        if (!b->spread) {
-            rbc__ib_weights(&v->grid, b->x[i], b->y[i], &w);
-            wp = &w;
-        }
+        const rbc__ibw *wp = wts ? &wts[i] : &w;
+        if (!wts) rbc__ib_weights(&v->grid, b->x[i], b->y[i], &w);
         rbc__ib_interp(&v->grid, v->up, v->vp, wp, &b->uxn[i], &b->uyn[i]); /* u' (11) */
         b->xn[i] = b->x[i] + dt * b->uxn[i];                                /* (12) */
         b->yn[i] = b->y[i] + dt * b->uyn[i];
@@ -4659,11 +4857,16 @@ static int rbc__body_propose(rbc_sim *s, rbc__body *b, int index, const rbc__lie
 }
 
 /* the proposal becomes the state; (8) spreads the forces at the new nodes */
+static void rbc__body_take_proposal(rbc__body *b)
+{
+    memcpy(b->x, b->xn, 6 * (size_t)b->n * sizeof(double)); /* x, y, fx, fy, ux, uy */
+    b->kind->update_state(b);
+}
+
 static void rbc__body_commit(rbc__body *b, const rbc__lie_view *v)
 {
     int i;
-    memcpy(b->x, b->xn, 6 * (size_t)b->n * sizeof(double)); /* x, y, fx, fy, ux, uy */
-    b->kind->update_state(b);
+    rbc__body_take_proposal(b);
     for (i = 0; i < b->n; ++i) {
         rbc__ib_weights(&v->grid, b->x[i], b->y[i], &b->w[i]);
         rbc__ib_spread(&v->grid, v->fx, v->fy, &b->w[i], b->fx[i], b->fy[i]);
@@ -4690,6 +4893,67 @@ static int rbc__sim_ib_hook(void *ctx, const rbc__lie_view *v)
     return RBC_SUCCESS;
 }
 
+/* Order 2 (>>order2), the predictor's force: every body's F(X^n) (computed
+   afresh, so a restart needs no more state) spread at X^n into the step's
+   force density (a work array, zero on entry). A fold fails here. */
+static int rbc__sim_spread_hook(void *ctx, const rbc__lie_view *v)
+{
+    rbc_sim *s = (rbc_sim *)ctx;
+    int bi, i, rc;
+    for (bi = 0; bi < s->nbody; ++bi) {
+        rbc__body *b = &s->bodies[bi];
+        memcpy(b->xn, b->x, 2 * (size_t)b->n * sizeof(double)); /* xn, yn */
+        if ((rc = b->kind->forces(b, bi, v->step, s->msg, sizeof s->msg)) != RBC_SUCCESS) return rc;
+    }
+    for (bi = 0; bi < s->nbody; ++bi) {
+        rbc__body *b = &s->bodies[bi];
+        for (i = 0; i < b->n; ++i) {
+            if (!b->spread) rbc__ib_weights(&v->grid, b->x[i], b->y[i], &b->w[i]);
+            rbc__ib_spread(&v->grid, v->fx, v->fy, &b->w[i], b->fxn[i], b->fyn[i]);
+        }
+        b->spread = 1;
+    }
+    return RBC_SUCCESS;
+}
+
+/* Order 2, the predictor: every body moves to X* = X^n + dt/2 S*(X^n) P w_p
+   (view.dt = dt/2) with the checks of the Lie step, and only when all
+   passed are the forces F(X*) spread at X* into the step's force density
+   (a work array, zero on entry). */
+static int rbc__sim_predict_hook(void *ctx, const rbc__lie_view *v)
+{
+    rbc_sim *s = (rbc_sim *)ctx;
+    int bi, i, rc;
+    for (bi = 0; bi < s->nbody; ++bi)
+        if ((rc = rbc__body_propose(s, &s->bodies[bi], bi, v)) != RBC_SUCCESS) return rc;
+    for (bi = 0; bi < s->nbody; ++bi) {
+        rbc__body *b = &s->bodies[bi];
+        for (i = 0; i < b->n; ++i) {
+            rbc__ib_weights(&v->grid, b->xn[i], b->yn[i], &b->wmid[i]);
+            rbc__ib_spread(&v->grid, v->fx, v->fy, &b->wmid[i], b->fxn[i], b->fyn[i]);
+        }
+    }
+    return RBC_SUCCESS;
+}
+
+/* Order 2, the corrector: every body corrects and is checked; only when all
+   passed are the proposals committed (the fluid commits after it and
+   cannot fail). The weights at X^{n+1} are kept for the next predictor. */
+static int rbc__sim_correct_hook(void *ctx, const rbc__lie_view *v)
+{
+    rbc_sim *s = (rbc_sim *)ctx;
+    int bi, i, rc;
+    for (bi = 0; bi < s->nbody; ++bi)
+        if ((rc = rbc__body_move(s, &s->bodies[bi], bi, v, s->bodies[bi].wmid)) != RBC_SUCCESS) return rc;
+    for (bi = 0; bi < s->nbody; ++bi) {
+        rbc__body *b = &s->bodies[bi];
+        rbc__body_take_proposal(b);
+        for (i = 0; i < b->n; ++i) rbc__ib_weights(&v->grid, b->x[i], b->y[i], &b->w[i]);
+        b->spread = 1;
+    }
+    return RBC_SUCCESS;
+}
+
 /* The step is transactional (>>lie): u' goes to work arrays, the nodes' new
    positions and forces to each body's proposal arrays, and all checks
    (CFL and non-finite velocity, nodes at the walls, folds, crossings) are
@@ -4700,7 +4964,16 @@ RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
     int rc;
     if (!s) return RBC_ERROR_INVALID_ARGUMENT;
     s->msg[0] = 0;
-    if ((rc = rbc__lie_step(s->fluid, rbc__sim_ib_hook, s)) != RBC_SUCCESS) {
+    if (s->fluid->cfg.scheme == RBC_SCHEME_ORDER2) {
+        rbc__order2_hooks hk;
+        hk.spread = rbc__sim_spread_hook;
+        hk.predict = rbc__sim_predict_hook;
+        hk.correct = rbc__sim_correct_hook;
+        hk.ctx = s;
+        rc = rbc__order2_step(s->fluid, &hk);
+    } else
+        rc = rbc__lie_step(s->fluid, rbc__sim_ib_hook, s);
+    if (rc != RBC_SUCCESS) {
         if (!s->msg[0]) rbc__format(s->msg, sizeof s->msg, "step %ld: %s", s->nstep + 1, rbc_fluid_message(s->fluid));
         return rc;
     }
@@ -4865,8 +5138,10 @@ static int rbc__out_close(rbc__out *o, char *msg, size_t n)
    body: i64 kind tag (version 2 on), i64 nodes, the kind's parameters,
    6n doubles x, y, fx, fy, ux, uy, i64 "spread", the kind's state.
    Version 1 (rbc_ib.h 0.1.0) is version 2 without the tags: every body a
-   membrane. Both load; a file of another version is refused and named. */
-#define RBC__CKP_VERSION 2u
+   membrane. Version 3 adds the fluid's scheme to its config (version 2 is
+   version 3 with the Lie scheme). All three load; a file of another
+   version is refused and named. */
+#define RBC__CKP_VERSION 3u
 
 static void rbc__body_save(rbc__buf *b, const rbc__body *body)
 {
@@ -5064,7 +5339,7 @@ RBC_IB_DEF int rbc_sim_load(const char *path, const rbc_allocator *allocator, rb
     b.mem = &mem;
     if ((rc = rbc__ckp_read(path, &b, &version, msg, n)) != RBC_SUCCESS) goto done;
     cfg = rbc_sim_config_init();
-    rbc__get_fluid_config(&b, &cfg.fluid);
+    rbc__get_fluid_config(&b, &cfg.fluid, version);
     rc = RBC_ERROR_FORMAT;
     if (b.bad) {
         rbc__format(msg, n, "rbc_sim_load: '%s': truncated configuration", path);
@@ -5925,7 +6200,12 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
 
 /*
    Revision history
-     next   rbc_curve_distance (shapes compared as curves, not node chains).
+     next   rbc_fluid_config.scheme = RBC_SCHEME_ORDER2 (>>order2: incremental
+            pressure, Crank-Nicolson, Strang-ordered half advections,
+            midpoint immersed boundary; second order in dt); checkpoint
+            version 3 (the scheme in the config; versions 1 and 2 load);
+            rbc_curve_distance (shapes compared as curves, not node
+            chains). The Lie scheme's results are bit-identical.
      0.2.0  the Lie step as named stages with one force hook (rbc_fluid_step
             and rbc_sim_step share it); immersed bodies behind a per-kind
             table (the membrane the first kind); checkpoint version 2 (kind

@@ -17,6 +17,7 @@ int test_failures = 0;
 #include "test_blowup.c"
 #include "test_robust.c"
 #include "test_relax.c"
+#include "test_order2.c"
 
 static const test_case all_tests[] = {
     FFT_TESTS
@@ -28,6 +29,7 @@ static const test_case all_tests[] = {
     BLOWUP_TESTS
     ROBUST_TESTS
     RELAX_TESTS
+    ORDER2_TESTS
 };
 
 /* the long physics runs (E1-E4 at the paper's grid, periodicity) */

@@ -247,7 +247,7 @@ static void test_restart_bad_files(void)
     NOTE("%d of %d damaged checkpoints refused", refused, trials);
     CHECK(refused == trials, "a damaged checkpoint was accepted");
     memcpy(e, d, (size_t)n);
-    e[8] = 3; /* version 3: not yet written */
+    e[8] = 4; /* version 4: not yet written */
     write_file("build/ckp_bad.bin", e, n);
     rc = rbc_sim_load("build/ckp_bad.bin", NULL, &o, msg, sizeof msg);
     CHECK(rc == RBC_ERROR_FORMAT && strstr(msg, "version"), "wrong version: %s", msg);

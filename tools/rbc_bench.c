@@ -2,7 +2,7 @@
 
    Build:  make bench   (or: cc -O2 -I. tools/rbc_bench.c -o rbc_bench -llapack -lblas -lz -lm)
    Usage:  rbc_bench fluid N [steps] [ref]
-           rbc_bench step N CELLS [steps]
+           rbc_bench step N CELLS [steps] [lie|order2]
            rbc_bench relax [s_star] [runs]
            rbc_bench add_cell [nodes=N]
        N      cells per side of the paper's 20 x 20 um box (h = 20 um / N)
@@ -14,6 +14,7 @@
 
        bench step n=N cells=C ms=<median ms per full step> fluid_ms=<same run, no cell>
              overhead_pct=<(ms - fluid_ms)/fluid_ms>
+             (with order2: scheme=order2 ... lie_ms=<the Lie step, same run> ratio=<ms/lie_ms>)
        bench relax s_star=S ms=<median ms of rbc_relax, RBC_RELAX_MINIMIZE, over runs (7)> min_ms=<the fastest>
              hausdorff_r0=<distance to the dynamics' shape, long axes aligned, / r0:
              rbc_curve_distance; polygon_r0= the same as polygons>
@@ -105,45 +106,63 @@ static rbc_fluid_config box(int n, rbc_solver solver)
     return c;
 }
 
-static int bench_cells(int n, int ncell, int steps)
+/* the median ms per step of one set-up; scheme: RBC_SCHEME_* */
+static int bench_cells_pass(int n, int ncell, int steps, int scheme, const double *x, const double *y, double *out);
+
+static int bench_cells(int n, int ncell, int steps, int order2)
 {
     rbc_relax_config rc = rbc_relax_config_init(0.55);
-    double x[76], y[76], px[76], py[76], ms[2];
+    double x[76], y[76], ms[3] = {1e300, 1e300, 1e300}, t;
     char msg[512];
     int pass;
     if (rbc_relax(&rc, x, y, NULL, NULL, 0, NULL, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
-    ms[0] = ms[1] = 1e300;
-    for (pass = 0; pass < 6; ++pass) { /* alternate without/with cells: best median of 3 each */
-        rbc_sim_config c = rbc_sim_config_init();
-        rbc_sim *s;
-        double *t = (double *)malloc(sizeof(double) * (size_t)steps);
-        const int nc = (pass & 1) ? ncell : 0, side = ncell > 4 ? 4 : 2;
-        const double r0 = ncell > 4 ? 1.4e-6 : 2.8e-6, scale = r0 / 2.8e-6;
-        const double kmod = ncell > 4 ? 5e-11 : 3e-10;
-        int k, i, st;
-        c.fluid = box(n, RBC_SOLVER_FFT);
-        if (rbc_sim_create(&c, NULL, &s, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
-        for (k = 0; k < nc; ++k) {
-            const double cx = ncell == 1 ? 10e-6 : (k % side + 0.5) * 20e-6 / side;
-            const double cy = ncell == 1 ? 10e-6 : (k / side + 0.5) * 20e-6 / side;
-            rbc_membrane m = rbc_membrane_init(76, r0, kmod, 0.55);
-            for (i = 0; i < 76; ++i) px[i] = cx + scale * x[i], py[i] = cy + scale * y[i];
-            if (rbc_sim_add_cell(s, &m, px, py, NULL) != RBC_SUCCESS) return fprintf(stderr, "%s\n", rbc_sim_message(s)), 1;
-        }
-        for (st = 0; st < 3; ++st)
-            if (rbc_sim_step(s) != RBC_SUCCESS) return fprintf(stderr, "%s\n", rbc_sim_message(s)), 1;
-        for (st = 0; st < steps; ++st) {
-            const double t0 = now_ms();
-            if (rbc_sim_step(s) != RBC_SUCCESS) return fprintf(stderr, "%s\n", rbc_sim_message(s)), 1;
-            t[st] = now_ms() - t0;
-        }
-        qsort(t, (size_t)steps, sizeof(double), cmp_double);
-        if (t[steps / 2] < ms[pass & 1]) ms[pass & 1] = t[steps / 2];
-        free(t);
-        rbc_sim_destroy(s);
+    for (pass = 0; pass < (order2 ? 9 : 6); ++pass) { /* alternate: best median of 3 each */
+        const int kind = pass % (order2 ? 3 : 2); /* 0 fluid only, 1 cells (Lie), 2 cells (order 2) */
+        if (bench_cells_pass(n, kind ? ncell : 0, steps, kind == 2 ? RBC_SCHEME_ORDER2 : RBC_SCHEME_LIE, x, y, &t))
+            return 1;
+        if (t < ms[kind]) ms[kind] = t;
     }
-    printf("bench step n=%d cells=%d ms=%.4f fluid_ms=%.4f overhead_pct=%.1f\n", n, ncell, ms[1], ms[0],
-           100.0 * (ms[1] - ms[0]) / ms[0]);
+    if (order2)
+        printf("bench step scheme=order2 n=%d cells=%d ms=%.4f lie_ms=%.4f ratio=%.2f\n", n, ncell, ms[2], ms[1],
+               ms[2] / ms[1]);
+    else
+        printf("bench step n=%d cells=%d ms=%.4f fluid_ms=%.4f overhead_pct=%.1f\n", n, ncell, ms[1], ms[0],
+               100.0 * (ms[1] - ms[0]) / ms[0]);
+    return 0;
+}
+
+static int bench_cells_pass(int n, int ncell, int steps, int scheme, const double *x, const double *y, double *out)
+{
+    double px[76], py[76];
+    char msg[512];
+    rbc_sim_config c = rbc_sim_config_init();
+    rbc_sim *s;
+    double *t = (double *)malloc(sizeof(double) * (size_t)steps);
+    const int side = ncell > 4 ? 4 : 2;
+    const double r0 = ncell > 4 ? 1.4e-6 : 2.8e-6, scale = r0 / 2.8e-6;
+    const double kmod = ncell > 4 ? 5e-11 : 3e-10;
+    int k, i, st;
+    c.fluid = box(n, RBC_SOLVER_FFT);
+    c.fluid.scheme = scheme;
+    if (rbc_sim_create(&c, NULL, &s, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
+    for (k = 0; k < ncell; ++k) {
+        const double cx = ncell == 1 ? 10e-6 : (k % side + 0.5) * 20e-6 / side;
+        const double cy = ncell == 1 ? 10e-6 : (k / side + 0.5) * 20e-6 / side;
+        rbc_membrane m = rbc_membrane_init(76, r0, kmod, 0.55);
+        for (i = 0; i < 76; ++i) px[i] = cx + scale * x[i], py[i] = cy + scale * y[i];
+        if (rbc_sim_add_cell(s, &m, px, py, NULL) != RBC_SUCCESS) return fprintf(stderr, "%s\n", rbc_sim_message(s)), 1;
+    }
+    for (st = 0; st < 3; ++st)
+        if (rbc_sim_step(s) != RBC_SUCCESS) return fprintf(stderr, "%s\n", rbc_sim_message(s)), 1;
+    for (st = 0; st < steps; ++st) {
+        const double t0 = now_ms();
+        if (rbc_sim_step(s) != RBC_SUCCESS) return fprintf(stderr, "%s\n", rbc_sim_message(s)), 1;
+        t[st] = now_ms() - t0;
+    }
+    qsort(t, (size_t)steps, sizeof(double), cmp_double);
+    *out = t[steps / 2];
+    free(t);
+    rbc_sim_destroy(s);
     return 0;
 }
 
@@ -217,7 +236,8 @@ int main(int argc, char **argv)
     char msg[512], refbuf[64];
     double t0, setup, ms, ms_min = 0, ref_ms = 0;
     if (argc >= 4 && strcmp(argv[1], "step") == 0)
-        return bench_cells(atoi(argv[2]), atoi(argv[3]), argc > 4 ? atoi(argv[4]) : 300);
+        return bench_cells(atoi(argv[2]), atoi(argv[3]), argc > 4 ? atoi(argv[4]) : 300,
+                           argc > 5 && strcmp(argv[5], "order2") == 0);
     if (argc >= 2 && strcmp(argv[1], "relax") == 0)
         return bench_relax(argc > 2 ? atof(argv[2]) : 0.55, argc > 3 ? atoi(argv[3]) : 7);
     if (argc >= 2 && strcmp(argv[1], "add_cell") == 0)
@@ -225,7 +245,7 @@ int main(int argc, char **argv)
                               : argc > 2                                  ? atol(argv[2])
                                                                           : 1000000L);
     if (argc < 3 || strcmp(argv[1], "fluid") != 0) {
-        fprintf(stderr, "usage: %s fluid N [steps] [ref] | step N CELLS [steps] | relax [s_star] [runs] | add_cell [nodes=N]\n",
+        fprintf(stderr, "usage: %s fluid N [steps] [ref] | step N CELLS [steps] [lie|order2] | relax [s_star] [runs] | add_cell [nodes=N]\n",
                 argv[0]);
         return 2;
     }

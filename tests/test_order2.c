@@ -1,0 +1,238 @@
+/* RBC_SCHEME_ORDER2 (>>order2): convergence orders in dt, its steady state,
+   restart and transactional failure. */
+
+/* A smooth flow: walls at +-U (Couette) plus a divergence-free vortex
+   psi = A sin(2 pi x/L) sin^2(pi y/H) that decays under viscosity and is
+   carried by the shear; projected once so that the start is discretely
+   divergence-free. */
+static rbc_fluid *order2_fluid(int scheme, double dt)
+{
+    rbc_fluid_config c = rbc_fluid_config_init();
+    rbc_fluid *f = NULL;
+    char msg[256];
+    double *u, *v;
+    int i, j;
+    c.length = c.height = 20e-6;
+    c.nx = c.ny = 40;
+    c.dt = dt;
+    c.scheme = scheme;
+    c.wall_speed_bottom = 5e-3;
+    c.wall_speed_top = -5e-3;
+    if (rbc_fluid_create(&c, NULL, &f, msg, sizeof msg) != RBC_SUCCESS) {
+        CHECK(0, "create: %s", msg);
+        return NULL;
+    }
+    u = (double *)malloc(sizeof(double) * 41 * 40);
+    v = (double *)malloc(sizeof(double) * 41 * 40);
+    for (j = 0; j <= 40; ++j)
+        for (i = 0; i < 40; ++i) {
+            const double x = i * 0.5e-6, y = j * 0.5e-6, A = 2e-3 * 20e-6 / (2 * RBC__PI);
+            const double kx = 2 * RBC__PI / 20e-6, ky = RBC__PI / 20e-6;
+            /* u = dpsi/dy, v = -dpsi/dx */
+            u[j * 40 + i] = 5e-3 * (1 - 2 * y / 20e-6) + A * sin(kx * x) * 2 * sin(ky * y) * cos(ky * y) * ky;
+            v[j * 40 + i] = -A * kx * cos(kx * x) * sin(ky * y) * sin(ky * y);
+        }
+    rbc_fluid_set_velocity(f, u, v);
+    rbc_fluid_project(f);
+    free(u);
+    free(v);
+    return f;
+}
+
+/* the fluid after T = 16 us at dt into (u, v) */
+static int order2_fluid_run(int scheme, double dt, double *u, double *v)
+{
+    rbc_fluid *f = order2_fluid(scheme, dt);
+    const int steps = (int)(16e-6 / dt + 0.5);
+    int k, rc = RBC_SUCCESS;
+    if (!f) return RBC_ERROR_INVALID_ARGUMENT;
+    for (k = 0; k < steps && rc == RBC_SUCCESS; ++k) rc = rbc_fluid_step(f);
+    CHECK(rc == RBC_SUCCESS, "step: %s", rbc_fluid_message(f));
+    memcpy(u, rbc_fluid_velocity_x(f), sizeof(double) * 41 * 40);
+    memcpy(v, rbc_fluid_velocity_y(f), sizeof(double) * 41 * 40);
+    rbc_fluid_destroy(f);
+    return rc;
+}
+
+static double order2_maxdiff(int n, const double *a, const double *b, const double *c, const double *d)
+{
+    double m = 0;
+    int k;
+    for (k = 0; k < n; ++k) m = fmax(m, fmax(fabs(a[k] - b[k]), fabs(c[k] - d[k])));
+    return m;
+}
+
+/* The fluid alone, the vortex in shear at dt = 2, 1, 0.5 us to T = 16 us
+   (the vortex's viscous time 1/(nu k^2) is 8.5 us, and mu dt k^2/rho goes
+   from 0.02 at its scale to 3 at the grid scale: the regime of the cell
+   runs). Observed order p = log2(|u_2 - u_1| / |u_1 - u_0.5|) in the max
+   norm over the velocity: order 2 must show p > 1.8 (asked for), the Lie
+   scheme about 1 (0.8 ... 1.2: a test that tells them apart). */
+static void test_order2_fluid(void)
+{
+    const int sch[2] = {RBC_SCHEME_LIE, RBC_SCHEME_ORDER2};
+    static double u[3][41 * 40], v[3][41 * 40];
+    int s, k;
+    for (s = 0; s < 2; ++s) {
+        double d1, d2, p;
+        for (k = 0; k < 3; ++k)
+            if (order2_fluid_run(sch[s], 2e-6 / (1 << k), u[k], v[k]) != RBC_SUCCESS) return;
+        d1 = order2_maxdiff(41 * 40, u[0], u[1], v[0], v[1]);
+        d2 = order2_maxdiff(41 * 40, u[1], u[2], v[1], v[2]);
+        p = log(d1 / d2) / log(2.0);
+        NOTE("%s: |u(2 us) - u(1 us)| = %.3e m/s, |u(1 us) - u(0.5 us)| = %.3e m/s, order %.2f",
+             s ? "order2" : "lie", d1, d2, p);
+        if (s) CHECK(p > 1.8, "order 2 scheme: observed order %.2f", p);
+        else CHECK(p > 0.8 && p < 1.2, "Lie scheme: observed order %.2f (expected about 1)", p);
+    }
+}
+
+/* A cell in shear: r0 = 1.5 um, 40 nodes, 8 x 8 um box at 500 1/s, paper
+   grid (h = 0.125 um), k = 3e-10 J/m; node positions after 0.4 ms at
+   dt = 1, 0.5, 0.25 us. Observed order from the largest node difference
+   between successive runs: order 2 above 1.8; the Lie scheme at most
+   about 1 (here 0.4: still far from its asymptote, as E5's 0.76). */
+static rbc_sim *order2_cell_sim(int scheme, double dt)
+{
+    rbc_sim_config c = rbc_sim_config_init();
+    rbc_membrane m = rbc_membrane_init(40, 1.5e-6, 3e-10, 0.8);
+    rbc_relax_config rc = rbc_relax_config_init(0.8);
+    rbc_sim *s = NULL;
+    double rx[40], ry[40], px[40], py[40];
+    char msg[256];
+    rc.membrane = m;
+    rc.method = RBC_RELAX_MINIMIZE;
+    if (rbc_relax(&rc, rx, ry, NULL, NULL, 0, NULL, msg, sizeof msg) != RBC_SUCCESS) {
+        CHECK(0, "relax: %s", msg);
+        return NULL;
+    }
+    rbc_polygon_place(40, rx, ry, 4e-6, 4e-6, 0, px, py);
+    c.fluid.length = c.fluid.height = 8e-6;
+    c.fluid.nx = c.fluid.ny = 64;
+    c.fluid.dt = dt;
+    c.fluid.scheme = scheme;
+    rbc_fluid_config_set_shear_rate(&c.fluid, 500);
+    if (rbc_sim_create(&c, NULL, &s, msg, sizeof msg) != RBC_SUCCESS || rbc_sim_add_cell(s, &m, px, py, NULL)) {
+        CHECK(0, "set-up: %s %s", msg, s ? rbc_sim_message(s) : "");
+        rbc_sim_destroy(s);
+        return NULL;
+    }
+    return s;
+}
+
+static int order2_cell_run(int scheme, double dt, double *x, double *y)
+{
+    rbc_sim *s = order2_cell_sim(scheme, dt);
+    const double *nx_, *ny_;
+    int k, n, steps = (int)(0.4e-3 / dt + 0.5), r = RBC_SUCCESS;
+    if (!s) return RBC_ERROR_INVALID_ARGUMENT;
+    for (k = 0; k < steps && r == RBC_SUCCESS; ++k) r = rbc_sim_step(s);
+    CHECK(r == RBC_SUCCESS, "step: %s", rbc_sim_message(s));
+    rbc_sim_cell_nodes(s, 0, &nx_, &ny_, &n);
+    memcpy(x, nx_, sizeof(double) * 40);
+    memcpy(y, ny_, sizeof(double) * 40);
+    rbc_sim_destroy(s);
+    return r;
+}
+
+static void test_order2_cell(void)
+{
+    const int sch[2] = {RBC_SCHEME_LIE, RBC_SCHEME_ORDER2};
+    double x[3][40], y[3][40];
+    int s, k;
+    for (s = 0; s < 2; ++s) {
+        double d1, d2, p;
+        for (k = 0; k < 3; ++k)
+            if (order2_cell_run(sch[s], 1e-6 / (1 << k), x[k], y[k]) != RBC_SUCCESS) return;
+        d1 = order2_maxdiff(40, x[0], x[1], y[0], y[1]);
+        d2 = order2_maxdiff(40, x[1], x[2], y[1], y[2]);
+        p = log(d1 / d2) / log(2.0);
+        NOTE("%s: node differences %.3e m (1 vs 0.5 us), %.3e m (0.5 vs 0.25 us), order %.2f", s ? "order2" : "lie",
+             d1, d2, p);
+        if (s) CHECK(p > 1.8, "order 2 scheme: observed order %.2f", p);
+        else CHECK(p < 1.3, "Lie scheme: observed order %.2f (expected at most about 1)", p);
+    }
+}
+
+/* Its steady state is the coupled discrete Stokes problem whatever dt
+   (>>order2): a uniform body force in x between walls at rest (Poiseuille)
+   runs 4 ms to its steady state at dt = 1 us and at dt = 4 us. The
+   order-2 profiles agree to 1e-9 of the centre-line speed (one discrete
+   solution; the rest is where the decay stopped: the slowest grid-scale
+   mode of Crank-Nicolson decays by 0.974 per step at 4 us, to 3e-12 in
+   1000 steps), and the centre-line speed is f H^2/(8 mu) to 1e-6 (the P1
+   profile is exact at the nodes for a quadratic, up to the projection's
+   coarse pressure). (The Lie scheme is exact here too: a uniform force is
+   divergence-free, so the projection has nothing to split; its error
+   needs forces that are not, such as a membrane's: noted.) */
+static void test_order2_steady(void)
+{
+    const double dts[2] = {1e-6, 4e-6}, exact = 1e6 * 1e-10 / (8 * 1.2e-3);
+    double umax[2][2], diff[2] = {0, 0};
+    static double prof[2][2][21];
+    int k, j, s, sch;
+    for (sch = 0; sch < 2; ++sch)
+        for (k = 0; k < 2; ++k) {
+            rbc_fluid_config c = rbc_fluid_config_init();
+            rbc_fluid *f = NULL;
+            char msg[256];
+            c.length = 10e-6, c.height = 10e-6, c.nx = 20, c.ny = 20;
+            c.dt = dts[k];
+            c.scheme = sch ? RBC_SCHEME_ORDER2 : RBC_SCHEME_LIE;
+            c.body_force_x = 1e6;
+            if (rbc_fluid_create(&c, NULL, &f, msg, sizeof msg) != RBC_SUCCESS) {
+                CHECK(0, "%s", msg);
+                return;
+            }
+            for (s = 0; s < (int)(4e-3 / dts[k] + 0.5); ++s) rbc_fluid_step(f);
+            for (j = 0; j <= 20; ++j) prof[sch][k][j] = rbc_fluid_velocity_x(f)[j * 20 + 7];
+            umax[sch][k] = prof[sch][k][10];
+            rbc_fluid_destroy(f);
+        }
+    for (sch = 0; sch < 2; ++sch)
+        for (j = 0; j <= 20; ++j) diff[sch] = fmax(diff[sch], fabs(prof[sch][0][j] - prof[sch][1][j]));
+    NOTE("steady Poiseuille, order2: centre-line %.9e m/s (dt 1 us), %.9e m/s (4 us), exact %.9e; profiles differ "
+         "by %.2e of it (Lie: %.2e)",
+         umax[1][0], umax[1][1], exact, diff[1] / exact, diff[0] / exact);
+    CHECK(diff[1] <= 1e-9 * exact, "order 2: steady states at dt = 1 and 4 us differ by %.3g of the centre-line speed",
+          diff[1] / exact);
+    CHECK(fabs(umax[1][0] - exact) <= 1e-6 * exact, "order 2: centre-line %.9e m/s, exact %.9e", umax[1][0], exact);
+}
+
+/* save at step 20, load, 10 more steps: bit-identical to 30 steps straight
+   (the midpoint velocity and p^{n-1/2} are state, version 3 keeps them) */
+static void test_order2_restart(void)
+{
+    rbc_sim *a = order2_cell_sim(RBC_SCHEME_ORDER2, 1e-6), *b = NULL;
+    const double *xa, *ya, *xb, *yb;
+    char msg[256];
+    int k, n, same = 1, rc = RBC_SUCCESS;
+    if (!a) return;
+    for (k = 0; k < 20; ++k) rc |= rbc_sim_step(a);
+    CHECK(rc == RBC_SUCCESS, "step: %s", rbc_sim_message(a));
+    CHECK(rbc_sim_save(a, "build/order2.ckp", msg, sizeof msg) == RBC_SUCCESS, "save: %s", msg);
+    CHECK(rbc_sim_load("build/order2.ckp", NULL, &b, msg, sizeof msg) == RBC_SUCCESS, "load: %s", msg);
+    if (!b) {
+        rbc_sim_destroy(a);
+        return;
+    }
+    CHECK(rbc_fluid_config_get(rbc_sim_fluid(b)).scheme == RBC_SCHEME_ORDER2, "the scheme was not restored");
+    for (k = 0; k < 10; ++k) rc |= rbc_sim_step(a), rc |= rbc_sim_step(b);
+    CHECK(rc == RBC_SUCCESS, "step: %s %s", rbc_sim_message(a), rbc_sim_message(b));
+    rbc_sim_cell_nodes(a, 0, &xa, &ya, &n);
+    rbc_sim_cell_nodes(b, 0, &xb, &yb, &n);
+    for (k = 0; k < n; ++k) same &= xa[k] == xb[k] && ya[k] == yb[k];
+    for (k = 0; k < 65 * 64; ++k)
+        same &= rbc_fluid_velocity_x(rbc_sim_fluid(a))[k] == rbc_fluid_velocity_x(rbc_sim_fluid(b))[k];
+    for (k = 0; k < 33 * 32; ++k) same &= rbc_fluid_pressure(rbc_sim_fluid(a))[k] == rbc_fluid_pressure(rbc_sim_fluid(b))[k];
+    NOTE("restart after 20 steps, 10 more: %s", same ? "identical" : "differs");
+    CHECK(same, "the restarted order-2 run differs from the straight run");
+    rbc_sim_destroy(a);
+    rbc_sim_destroy(b);
+}
+
+#define ORDER2_TESTS                                                                                     \
+    {"order2: the fluid converges at second order in dt (Lie at first)", test_order2_fluid},              \
+        {"order2: a cell in shear converges at second order in dt (Lie at first)", test_order2_cell},    \
+        {"order2: its steady state does not depend on dt", test_order2_steady},                           \
+        {"order2: checkpoint restart is bit-identical", test_order2_restart},
