@@ -1349,6 +1349,7 @@ struct rbc_fluid {
     double dt_diff;     /* the backward-Euler step the diffusion factors are for:
                            cfg.dt (Lie), cfg.dt/2 (order 2: Crank-Nicolson)   */
     double *o2[6];      /* order 2 work: IB force density, load, midpoint       */
+    int o2_start;       /* order 2: steps left to start with backward Euler    */
     double *w[8];       /* fine work arrays                                     */
     double *advect_tb;  /* advection corner contributions, 2 rows x 8 x nx      */
     double *proj_cs;    /* divergence corner sums, 4 x coarse squares           */
@@ -2685,6 +2686,15 @@ static int rbc__lie_step(rbc_fluid *f, rbc__force_hook hook, void *ctx)
    a work array (the user's rbc_fluid_force_x/_y is added to it, never
    written). The public sub-steps keep their meaning with the factors of
    this scheme: rbc_fluid_diffuse makes a backward-Euler step of dt/2. */
+/* Start-up (Rannacher, Numer. Math. 43, 1984): Crank-Nicolson keeps the
+   stiff modes of non-smooth data (walls started impulsively, a body force
+   switched on) with amplification near -1, which costs the order. The
+   first RBC__O2_START steps after such a change (at creation and after
+   rbc_fluid_set_velocity/_wall_speeds/_body_force) replace (c) by two
+   backward-Euler half steps, u-bar the first: locally first order, so
+   O(dt^2) in all. Checkpointed. */
+#define RBC__O2_START 2
+
 typedef struct rbc__order2_hooks {
     /* spread: the bodies' forces at X^n into view.fx, fy; predict: move to
        X* with view.up over view.dt = dt/2 and spread there; correct: move
@@ -2694,16 +2704,19 @@ typedef struct rbc__order2_hooks {
 } rbc__order2_hooks;
 
 /* w = (2 alpha + mu K)^{-1} (2 alpha (ax, ay) + h^2 (lx, ly) + G p) into
-   (wu, wv) with the walls g; (lx, ly) gets G p/h^2 added. Uses up, vp. */
+   (wu, wv) with the walls g; with add_p, (lx, ly) first gets G p/h^2 added
+   (using up, vp as scratch); without, it already holds it. */
 static int rbc__order2_viscous(rbc_fluid *f, const double *ax, const double *ay, double *lx, double *ly, double *wu,
-                               double *wv)
+                               double *wv, int add_p)
 {
     const size_t lo = (size_t)f->nx, hi = (size_t)f->ny * f->nx;
     const double ih2 = 1.0 / (f->h * f->h);
     size_t k;
     int rc;
-    rbc__grad_op(f, f->p, f->up, f->vp, 0); /* G p into (up, vp) as scratch */
-    for (k = lo; k < hi; ++k) lx[k] += f->up[k] * ih2, ly[k] += f->vp[k] * ih2;
+    if (add_p) {
+        rbc__grad_op(f, f->p, f->up, f->vp, 0); /* G p into (up, vp) as scratch */
+        for (k = lo; k < hi; ++k) lx[k] += f->up[k] * ih2, ly[k] += f->vp[k] * ih2;
+    }
     rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f, ax, ay, lx, ly, wu, wv)
                                            : rbc__diff_solve_ref(f, ax, ay, lx, ly, wu, wv);
     if (rc != RBC_SUCCESS) return rc;
@@ -2743,14 +2756,17 @@ static int rbc__order2_step(rbc_fluid *f, const rbc__order2_hooks *hk)
     view.up = wu, view.vp = wv, view.dt = 0.5 * dt;
     if (hk) { /* (a) the predictor */
         if ((rc = rbc__order2_forces(f, hk->spread, ctx, &view)) != RBC_SUCCESS) return rc;
-        if ((rc = rbc__order2_viscous(f, f->u, f->v, f->o2[2], f->o2[3], wu, wv)) != RBC_SUCCESS) return rc;
+        if ((rc = rbc__order2_viscous(f, f->u, f->v, f->o2[2], f->o2[3], wu, wv, 1)) != RBC_SUCCESS) return rc;
         if ((rc = rbc__project_in_place(f, wu, wv)) != RBC_SUCCESS) return rc;
     }
     if ((rc = rbc__order2_forces(f, hk ? hk->predict : NULL, ctx, &view)) != RBC_SUCCESS) return rc; /* (b) */
     if ((rc = rbc__stage_advection_plan(f, f->u, f->v, f->o2[0], f->o2[1], 0.5 * dt, &pa)) != RBC_SUCCESS) return rc;
     if (pa.stats.max_speed > 0.0) rbc__advect_to(f, f->u, f->v, f->u, f->v, 0.5 * dt, pa.Q, &ax, &ay);
-    if ((rc = rbc__order2_viscous(f, ax, ay, f->o2[2], f->o2[3], wu, wv)) != RBC_SUCCESS) return rc; /* (c) */
-    for (k = lo; k < hi; ++k) f->up[k] = 2 * wu[k] - ax[k], f->vp[k] = 2 * wv[k] - ay[k];      /* u~ */
+    if ((rc = rbc__order2_viscous(f, ax, ay, f->o2[2], f->o2[3], wu, wv, 1)) != RBC_SUCCESS) return rc; /* (c) */
+    if (f->o2_start > 0) { /* start-up: a second backward-Euler half step */
+        if ((rc = rbc__order2_viscous(f, wu, wv, f->o2[2], f->o2[3], f->up, f->vp, 0)) != RBC_SUCCESS) return rc;
+    } else
+        for (k = lo; k < hi; ++k) f->up[k] = 2 * wu[k] - ax[k], f->vp[k] = 2 * wv[k] - ay[k]; /* u~ */
     if ((rc = rbc__project_in_place(f, wu, wv)) != RBC_SUCCESS) return rc;                        /* (d) */
     if ((rc = rbc__project_in_place(f, f->up, f->vp)) != RBC_SUCCESS) return rc;                  /* psi kept */
     if ((rc = rbc__stage_advection_plan(f, f->up, f->vp, NULL, NULL, 0.5 * dt, &pb)) != RBC_SUCCESS) return rc;
@@ -2766,6 +2782,7 @@ static int rbc__order2_step(rbc_fluid *f, const rbc__order2_hooks *hk)
     memcpy(f->u + lo, rx + lo, (hi - lo) * sizeof(double));
     memcpy(f->v + lo, ry + lo, (hi - lo) * sizeof(double));
     rbc__set_walls(f, f->u, f->v);
+    if (f->o2_start > 0) f->o2_start -= 1;
     f->nstep += 1;
     f->t = f->nstep * dt;
     return RBC_SUCCESS;
@@ -2854,6 +2871,7 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
     f->ncnode = f->ncy * f->ncx;
     f->h = cfg->length / cfg->nx;
     f->dt_diff = cfg->scheme == RBC_SCHEME_ORDER2 ? 0.5 * cfg->dt : cfg->dt;
+    f->o2_start = RBC__O2_START;
     rc = RBC_ERROR_OUT_OF_MEMORY;
 #define RBC__ALLOC(ptr, count)                                   \
     do {                                                        \
@@ -2928,6 +2946,7 @@ RBC_IB_DEF int rbc_fluid_set_velocity(rbc_fluid *f, const double *u, const doubl
                              k % f->nx, k / f->nx);
     memcpy(f->u, u, (size_t)f->nnode * sizeof(double));
     memcpy(f->v, v, (size_t)f->nnode * sizeof(double));
+    f->o2_start = RBC__O2_START;
     return RBC_SUCCESS;
 }
 
@@ -2937,6 +2956,7 @@ RBC_IB_DEF int rbc_fluid_set_wall_speeds(rbc_fluid *f, double bottom, double top
     if (!rbc__isfinite(bottom) || !rbc__isfinite(top))
         return rbc__fail(f, RBC_ERROR_INVALID_ARGUMENT, "rbc_fluid_set_wall_speeds: (%g, %g) m/s must be finite",
                          bottom, top);
+    if (bottom != f->cfg.wall_speed_bottom || top != f->cfg.wall_speed_top) f->o2_start = RBC__O2_START;
     f->cfg.wall_speed_bottom = bottom;
     f->cfg.wall_speed_top = top;
     return RBC_SUCCESS;
@@ -2948,6 +2968,7 @@ RBC_IB_DEF int rbc_fluid_set_body_force(rbc_fluid *f, double fx, double fy)
     if (!rbc__isfinite(fx) || !rbc__isfinite(fy))
         return rbc__fail(f, RBC_ERROR_INVALID_ARGUMENT, "rbc_fluid_set_body_force: (%g, %g) N/m^3 must be finite",
                          fx, fy);
+    if (fx != f->cfg.body_force_x || fy != f->cfg.body_force_y) f->o2_start = RBC__O2_START;
     f->cfg.body_force_x = fx;
     f->cfg.body_force_y = fy;
     return RBC_SUCCESS;
@@ -3015,7 +3036,7 @@ RBC_IB_DEF const char *rbc_fluid_message(const rbc_fluid *f) { return f ? f->msg
 /* The fluid in a checkpoint (>>checkpoint): its config, then the state
    t, step, stats, u, v, p, fx, fy, and (version 2 on) i64 1 and the
    viscosity field's 2 nx ny values, or i64 0. The scheme (version 3 on)
-   is in the config; its state is the same (u, p: >>order2). */
+   is in the config; RBC_SCHEME_ORDER2 adds i64 o2_start (>>order2). */
 static void rbc__fluid_save(rbc__buf *b, const rbc_fluid *f)
 {
     rbc__put_fluid_config(b, &f->cfg);
@@ -3026,6 +3047,7 @@ static void rbc__fluid_save(rbc__buf *b, const rbc_fluid *f)
     rbc__put_arr(b, f->fx, (size_t)f->nnode), rbc__put_arr(b, f->fy, (size_t)f->nnode);
     rbc__put_i(b, f->mu_tri != NULL);
     if (f->mu_tri) rbc__put_arr(b, f->mu_tri, 2 * (size_t)f->nx * f->ny);
+    if (f->cfg.scheme == RBC_SCHEME_ORDER2) rbc__put_i(b, f->o2_start);
 }
 
 /* the state after the config (read by the caller, which created f from it);
@@ -3054,6 +3076,12 @@ static const char *rbc__fluid_load(rbc__buf *b, rbc_fluid *f, unsigned version)
         if (b->bad || rbc_fluid_set_viscosity_field(f, mu) != RBC_SUCCESS) bad = "viscosity field";
         rbc__free(&f->mem, mu);
         if (bad) return bad;
+    }
+    if (version >= 3 && f->cfg.scheme == RBC_SCHEME_ORDER2) {
+        const long long start = rbc__get_i(b);
+        if (b->bad) return "fluid state (truncated)";
+        if (start < 0 || start > RBC__O2_START) return "order-2 start-up count";
+        f->o2_start = (int)start;
     }
     return b->bad ? "fluid state (truncated)" : NULL;
 }
@@ -5138,8 +5166,9 @@ static int rbc__out_close(rbc__out *o, char *msg, size_t n)
    body: i64 kind tag (version 2 on), i64 nodes, the kind's parameters,
    6n doubles x, y, fx, fy, ux, uy, i64 "spread", the kind's state.
    Version 1 (rbc_ib.h 0.1.0) is version 2 without the tags: every body a
-   membrane. Version 3 adds the fluid's scheme to its config (version 2 is
-   version 3 with the Lie scheme). All three load; a file of another
+   membrane. Version 3 adds the fluid's scheme to its config and, for
+   RBC_SCHEME_ORDER2, its start-up count (version 2 is version 3 with the
+   Lie scheme). All three load; a file of another
    version is refused and named. */
 #define RBC__CKP_VERSION 3u
 
