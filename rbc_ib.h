@@ -113,6 +113,7 @@
        rbc_sim_step(sim), rbc_sim_fluid(sim) (wall speeds, body force),
        rbc_sim_fluid_const(sim), rbc_sim_allocator(sim),
        rbc_sim_cell_count/_nodes/_state(sim, ...), rbc_sim_time, rbc_sim_message
+       rbc_sim_implicit_iterations(sim)     Krylov iterations of the last step
        rbc_polygon_parachute, rbc_polygon_distance   (E4 measures)
        rbc_curve_distance                   shape difference of two node chains
        rbc_sim_body_count/_kind/_nodes/_forces/_velocities/_state(sim, ...)
@@ -524,9 +525,22 @@ RBC_IB_DEF int rbc_relax(const rbc_relax_config *c, double *x, double *y, rbc_re
 /* ---- simulation: fluid + cells (paper 2.2-2.3) ---------------------------- */
 typedef struct rbc_sim rbc_sim;
 
+/* How the bodies' forces are coupled to the fluid (>>implicit). */
+typedef enum rbc_coupling {
+    RBC_COUPLING_EXPLICIT = 0,     /* the paper's: forces at the new positions,
+                                      explicit in time (default)                  */
+    RBC_COUPLING_SEMI_IMPLICIT = 1 /* the nodes move with the fluid's response to
+                                      the linearized forces at the new positions:
+                                      stiff membranes at large dt (Lie scheme only) */
+} rbc_coupling;
+
 typedef struct rbc_sim_config {
     rbc_fluid_config fluid;
     int check_every; /* full self-intersection check of every cell each n steps (50) */
+    int coupling;    /* an rbc_coupling                  (RBC_COUPLING_EXPLICIT) */
+    double implicit_tol;         /* semi-implicit: relative residual of the
+                                    Krylov solve                        (1e-8) */
+    int implicit_max_iterations; /* semi-implicit: more is RBC_ERROR_NOT_CONVERGED (60) */
 } rbc_sim_config;
 
 typedef struct rbc_cell_state {
@@ -553,6 +567,8 @@ RBC_IB_DEF int rbc_sim_cell_nodes(const rbc_sim *sim, int cell, const double **x
 RBC_IB_DEF int rbc_sim_cell_state(const rbc_sim *sim, int cell, rbc_cell_state *out);
 RBC_IB_DEF double rbc_sim_time(const rbc_sim *sim);
 RBC_IB_DEF const char *rbc_sim_message(const rbc_sim *sim);
+/* semi-implicit coupling: Krylov iterations of the last step (0 otherwise) */
+RBC_IB_DEF int rbc_sim_implicit_iterations(const rbc_sim *sim);
 /* Bodies: everything immersed, numbered 0.. in the order added. Today every
    body is a membrane cell (kind "membrane"), so a body index is a cell
    index and the rbc_sim_cell_* functions are the same calls. The node
@@ -1803,11 +1819,6 @@ static void rbc__set_walls(rbc_fluid *f, double *u, double *v)
     }
 }
 
-/* Stage (16):
-       u~ = u^n with the walls set to g^{n+1},   S psi = B u~,   u' = u~ - B_0^T psi.
-   Contract: reads u, v and the wall speeds; writes u' into the named
-   buffers f->up, f->vp and psi into f->cwork (for the pressure commit).
-   The state (u, v, p, t) is not changed. */
 /* (u, v) <- the projection of (u, v) with the walls set to g, in place;
    psi into f->cwork. Uses f->w[6], f->w[7]. */
 static int rbc__project_in_place(rbc_fluid *f, double *u, double *v)
@@ -1822,6 +1833,11 @@ static int rbc__project_in_place(rbc_fluid *f, double *u, double *v)
     return RBC_SUCCESS;
 }
 
+/* Stage (16):
+       u~ = u^n with the walls set to g^{n+1},   S psi = B u~,   u' = u~ - B_0^T psi.
+   Contract: reads u, v and the wall speeds; writes u' into the named
+   buffers f->up, f->vp and psi into f->cwork (for the pressure commit).
+   The state (u, v, p, t) is not changed. */
 static int rbc__stage_projection(rbc_fluid *f)
 {
     memcpy(f->up, f->u, (size_t)f->nnode * sizeof(double));
@@ -2581,6 +2597,12 @@ typedef struct rbc__grid {
 typedef struct rbc__lie_view {
     rbc__grid grid;
     const double *up, *vp; /* u' of (16) at the fine nodes, k = j nx + i       */
+    double *up_w, *vp_w;   /* the same, writable: only the velocity hook of a
+                              semi-implicit coupling changes it (>>implicit)  */
+    /* the fluid's response du = P (alpha + mu K)^{-1} h^2 g to a force
+       density g over this step, zero on the walls (>>implicit) */
+    int (*response)(void *fluid, const double *gx, const double *gy, double *du, double *dv);
+    void *fluid;
     double *fx, *fy;       /* the force density of (18), N/m^3; it persists
                               across steps, so a hook clears what it spread */
     double dt;
@@ -2600,13 +2622,39 @@ static rbc__grid rbc__fluid_grid(const rbc_fluid *f)
     return g;
 }
 
+/* >>implicit (the fluid's part): the response of one Lie step to a force
+   density g with zero initial velocity, walls at rest and no body force:
+   du = P (alpha + mu K)^{-1} h^2 g, the operator M of the semi-implicit
+   coupling (>>sim). The constant-viscosity solve: with a viscosity field
+   it is an approximation of the step's own operator, which the coupling
+   tolerates (the nodes still move with the fluid's actual velocity). */
+static int rbc__fluid_response(void *fluid, const double *gx, const double *gy, double *du, double *dv)
+{
+    rbc_fluid *f = (rbc_fluid *)fluid;
+    const rbc_fluid_config keep = f->cfg;
+    int rc;
+    f->cfg.wall_speed_bottom = f->cfg.wall_speed_top = 0;
+    f->cfg.body_force_x = f->cfg.body_force_y = 0;
+    memset(du, 0, (size_t)f->nnode * sizeof(double));
+    memset(dv, 0, (size_t)f->nnode * sizeof(double));
+    /* u'' = 0: du as its own (zero) previous velocity; every read of the
+       right side precedes the first write of the solution */
+    rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f, du, dv, gx, gy, du, dv)
+                                           : rbc__diff_solve_ref(f, du, dv, gx, gy, du, dv);
+    if (rc == RBC_SUCCESS) rc = rbc__project_in_place(f, du, dv); /* walls 0 */
+    f->cfg = keep;
+    return rc;
+}
+
 /* the view of the step being made: u', the force density, dt, n + 1 */
 static rbc__lie_view rbc__step_view(rbc_fluid *f)
 {
     rbc__lie_view view;
     view.grid = rbc__fluid_grid(f);
-    view.up = f->up;
-    view.vp = f->vp;
+    view.up = view.up_w = f->up;
+    view.vp = view.vp_w = f->vp;
+    view.response = rbc__fluid_response;
+    view.fluid = f;
     view.fx = f->fx;
     view.fy = f->fy;
     view.dt = f->cfg.dt;
@@ -2614,13 +2662,17 @@ static rbc__lie_view rbc__step_view(rbc_fluid *f)
     return view;
 }
 
-static int rbc__lie_step(rbc_fluid *f, rbc__force_hook hook, void *ctx)
+static int rbc__lie_step(rbc_fluid *f, rbc__force_hook hook, rbc__force_hook velocity_hook, void *ctx)
 {
     rbc__advection_plan plan;
     const double *upp, *vpp;
     int rc;
     f->msg[0] = 0;
     if ((rc = rbc__stage_projection(f)) != RBC_SUCCESS) return rc; /* (16) */
+    if (velocity_hook) { /* may change u' (the semi-implicit coupling), nothing else */
+        const rbc__lie_view view = rbc__step_view(f);
+        if ((rc = velocity_hook(ctx, &view)) != RBC_SUCCESS) return rc;
+    }
     if ((rc = rbc__stage_advection_plan(f, f->up, f->vp, f->fx, f->fy, f->cfg.dt, &plan)) != RBC_SUCCESS) return rc;
     if (hook) {
         const rbc__lie_view view = rbc__step_view(f);
@@ -2793,7 +2845,7 @@ RBC_IB_DEF int rbc_fluid_step(rbc_fluid *f)
 {
     if (!f) return RBC_ERROR_INVALID_ARGUMENT;
     if (f->cfg.scheme == RBC_SCHEME_ORDER2) return rbc__order2_step(f, NULL);
-    return rbc__lie_step(f, NULL, NULL);
+    return rbc__lie_step(f, NULL, NULL, NULL);
 }
 
 /* >>fluid_api ------------------------------------------------------------ */
@@ -4490,6 +4542,10 @@ typedef struct rbc__body_kind {
     void (*update_state)(rbc__body *b);
     void (*save)(rbc__buf *buf, const rbc__body *b, int part);  /* part 0: parameters, 1: state */
     int (*load)(rbc__buf *buf, rbc__body *b, int part, char *msg, size_t n);
+    /* the Hessian of the energy at the nodes, H = A + cc u u^T, A banded in
+       the order rbc__relax_pos (half-bandwidth RBC__RELAX_KD); A 2n (KD+1)
+       doubles, u 2n (the semi-implicit coupling, >>implicit) */
+    int (*stiffness)(const rbc__body *b, double *A, double *u, double *cc);
 } rbc__body_kind;
 
 typedef struct rbc__membrane_body {
@@ -4599,13 +4655,19 @@ static int rbc__membrane_body_load(rbc__buf *buf, rbc__body *b, int part, char *
     return RBC_SUCCESS;
 }
 
+static int rbc__membrane_body_stiffness(const rbc__body *b, double *A, double *u, double *cc)
+{
+    return rbc__relax_hessian(&b->as.membrane.m, b->x, b->y, A, u, cc);
+}
+
 static const rbc__body_kind rbc__kind_membrane = {"membrane",
                                                   1,
                                                   rbc__membrane_body_forces,
                                                   rbc__membrane_body_check,
                                                   rbc__membrane_body_update_state,
                                                   rbc__membrane_body_save,
-                                                  rbc__membrane_body_load};
+                                                  rbc__membrane_body_load,
+                                                  rbc__membrane_body_stiffness};
 
 /* every kind, for the checkpoint's tags */
 static const rbc__body_kind *const rbc__body_kinds[] = {&rbc__kind_membrane};
@@ -4635,6 +4697,8 @@ struct rbc_sim {
     rbc__body *bodies;
     int nbody, cap;
     long nstep;
+    double mobility;      /* semi-implicit: the self-mobility m0 of a node, m/s per N/m */
+    int implicit_its;     /* Krylov iterations of the last step                       */
     char msg[512];
 };
 
@@ -4644,8 +4708,13 @@ RBC_IB_DEF rbc_sim_config rbc_sim_config_init(void)
     memset(&c, 0, sizeof c);
     c.fluid = rbc_fluid_config_init();
     c.check_every = 50;
+    c.coupling = RBC_COUPLING_EXPLICIT;
+    c.implicit_tol = 1e-8;
+    c.implicit_max_iterations = 60;
     return c;
 }
+
+static int rbc__sim_mobility(rbc_sim *s);
 
 RBC_IB_DEF int rbc_sim_create(const rbc_sim_config *cfg, const rbc_allocator *allocator, rbc_sim **out, char *message,
                               size_t message_size)
@@ -4661,6 +4730,21 @@ RBC_IB_DEF int rbc_sim_create(const rbc_sim_config *cfg, const rbc_allocator *al
     }
     if (cfg->check_every < 0) {
         rbc__format(message, message_size, "rbc_sim_config.check_every = %d: must be >= 0 (0: never)", cfg->check_every);
+        return RBC_ERROR_INVALID_ARGUMENT;
+    }
+    if (cfg->coupling != RBC_COUPLING_EXPLICIT && cfg->coupling != RBC_COUPLING_SEMI_IMPLICIT) {
+        rbc__format(message, message_size,
+                    "rbc_sim_config.coupling = %d: must be RBC_COUPLING_EXPLICIT (0) or RBC_COUPLING_SEMI_IMPLICIT (1)",
+                    cfg->coupling);
+        return RBC_ERROR_INVALID_ARGUMENT;
+    }
+    if (cfg->coupling == RBC_COUPLING_SEMI_IMPLICIT &&
+        (cfg->fluid.scheme != RBC_SCHEME_LIE || !(cfg->implicit_tol > 0 && cfg->implicit_tol < 1) ||
+         cfg->implicit_max_iterations < 1 || cfg->implicit_max_iterations > 1000)) {
+        rbc__format(message, message_size,
+                    "rbc_sim_config: the semi-implicit coupling needs fluid.scheme = RBC_SCHEME_LIE (is %d), "
+                    "0 < implicit_tol < 1 (is %g) and implicit_max_iterations in [1, 1000] (is %d)",
+                    cfg->fluid.scheme, cfg->implicit_tol, cfg->implicit_max_iterations);
         return RBC_ERROR_INVALID_ARGUMENT;
     }
     memset(&mem, 0, sizeof mem);
@@ -4679,6 +4763,11 @@ RBC_IB_DEF int rbc_sim_create(const rbc_sim_config *cfg, const rbc_allocator *al
         return rc;
     }
     s->grid = rbc__fluid_grid(s->fluid);
+    if (cfg->coupling == RBC_COUPLING_SEMI_IMPLICIT && (rc = rbc__sim_mobility(s)) != RBC_SUCCESS) {
+        rbc__format(message, message_size, "rbc_sim_create: %s", s->msg);
+        rbc_sim_destroy(s);
+        return rc;
+    }
     *out = s;
     return RBC_SUCCESS;
 }
@@ -4982,6 +5071,307 @@ static int rbc__sim_correct_hook(void *ctx, const rbc__lie_view *v)
     return RBC_SUCCESS;
 }
 
+/* >>implicit -------------------------------------------------------------
+   The semi-implicit coupling (RBC_COUPLING_SEMI_IMPLICIT, Lie scheme). The
+   explicit step moves the nodes with u' = P u^n, the fluid's response to
+   the forces at X^n, so a membrane mode of stiffness kappa and mobility m
+   is stable only while m kappa dt < 2: a stiff or finely resolved membrane
+   needs a small dt. With the forces at the new positions linearized,
+   F(X^n + dX) ~ F(X^n) - H dX (H the Hessian of the bodies' energy at X^n),
+   and the nodes moving with the fluid's response to the increment (the
+   lagged-geometry, implicit-force scheme of Newren, Fogelson, Guy & Kirby,
+   J. Comput. Phys. 222, 2007):
+       dX = dt S*(u' + du),   du = R S(-H dX),   R = P (alpha + mu K)^{-1} h^2,
+   that is
+       (I + dt S* R S H) dX = dt S* u'       (2N unknowns, all bodies),
+   solved by GMRES (Saad & Schultz, SIAM J. Sci. Stat. Comput. 7, 1986),
+   right-preconditioned by the same operator with the fluid replaced by
+   its self-mobility m0 (the response at a point to a unit force there,
+   computed once per run at the box centre): (I + dt m0 A)^{-1}, A being
+   H without its rank-one area term (a divergence-free flow cannot change
+   the enclosed area, so the fluid hardly answers the area force and that
+   stiffness must stay out). du is then added to u' itself, so the step's
+   advection uses it and the nodes move with the fluid's velocity exactly,
+   as in the explicit step; the forces spread are the exact F at the new
+   positions. On a mode x' = -lambda x the update is backward Euler,
+   x^{n+1} = x^n/(1 + lambda dt), stable at any dt; du = O(dt), so the
+   step stays consistent and first order. Cost: one response (a diffusion
+   and a projection solve, one spreading, one interpolation) per Krylov
+   iteration and one more for du; rbc_sim_implicit_iterations reports
+   them. The work memory is taken and returned in each step. */
+typedef struct rbc__implicit_ws {
+    int n2;                      /* unknowns: 2 x all nodes                  */
+    double *V, *Hh, *cs, *sn, *g, *y, *w, *z, *hv;
+    double *A, *L, *u, *cc;      /* per body: band, its factor, u, cc        */
+    int *pre;                    /* per body: the preconditioner factored   */
+    double *hz, *vz;             /* zig-zag vectors of the largest body      */
+    double *gx, *gy, *du, *dv;   /* fluid-sized                              */
+} rbc__implicit_ws;
+
+/* y = H v (per body, natural order x0, y0, x1, ...) */
+static void rbc__implicit_hv(const rbc_sim *s, const rbc__implicit_ws *ws, const double *v, double *hv)
+{
+    int bi, i, o = 0, ob = 0;
+    for (bi = 0; bi < s->nbody; ++bi) {
+        const rbc__body *b = &s->bodies[bi];
+        const int n = b->n;
+        for (i = 0; i < n; ++i) {
+            const int r = 2 * rbc__relax_pos(n, i);
+            ws->vz[r] = v[o + 2 * i], ws->vz[r + 1] = v[o + 2 * i + 1];
+        }
+        rbc__relax_apply(2 * n, ws->A + ob, 0.0, ws->u + o, ws->cc[bi], ws->vz, ws->hz);
+        for (i = 0; i < n; ++i) {
+            const int r = 2 * rbc__relax_pos(n, i);
+            hv[o + 2 * i] = ws->hz[r], hv[o + 2 * i + 1] = ws->hz[r + 1];
+        }
+        o += 2 * n;
+        ob += 2 * n * (RBC__RELAX_KD + 1);
+    }
+}
+
+/* (du, dv) = R S(-H v): the fluid's response to the force increment */
+static int rbc__implicit_response(rbc_sim *s, rbc__implicit_ws *ws, const rbc__lie_view *view, const double *v)
+{
+    const size_t nn = (size_t)(s->grid.ny + 1) * s->grid.nx;
+    int bi, i, o = 0;
+    rbc__implicit_hv(s, ws, v, ws->hv);
+    memset(ws->gx, 0, nn * sizeof(double));
+    memset(ws->gy, 0, nn * sizeof(double));
+    for (bi = 0; bi < s->nbody; ++bi) {
+        const rbc__body *b = &s->bodies[bi];
+        for (i = 0; i < b->n; ++i)
+            rbc__ib_spread(&s->grid, ws->gx, ws->gy, &b->wmid[i], -ws->hv[o + 2 * i], -ws->hv[o + 2 * i + 1]);
+        o += 2 * b->n;
+    }
+    return view->response(view->fluid, ws->gx, ws->gy, ws->du, ws->dv);
+}
+
+/* out = A v = v + dt S* R S H v */
+static int rbc__implicit_apply(rbc_sim *s, rbc__implicit_ws *ws, const rbc__lie_view *view, const double *v,
+                               double *out)
+{
+    int bi, i, o = 0, rc;
+    if ((rc = rbc__implicit_response(s, ws, view, v)) != RBC_SUCCESS) return rc;
+    for (bi = 0; bi < s->nbody; ++bi) {
+        const rbc__body *b = &s->bodies[bi];
+        for (i = 0; i < b->n; ++i) {
+            double U, V;
+            rbc__ib_interp(&s->grid, ws->du, ws->dv, &b->wmid[i], &U, &V);
+            out[o + 2 * i] = v[o + 2 * i] - view->dt * U;
+            out[o + 2 * i + 1] = v[o + 2 * i + 1] - view->dt * V;
+        }
+        o += 2 * b->n;
+    }
+    return RBC_SUCCESS;
+}
+
+/* z = (I + dt m0 A)^{-1} r per body (the identity where A + I/(dt m0) did
+   not factor: an indefinite A, far from any rest shape) */
+static void rbc__implicit_precondition(const rbc_sim *s, const rbc__implicit_ws *ws, double sdt, const double *r,
+                                       double *z)
+{
+    int bi, i, o = 0, ob = 0;
+    for (bi = 0; bi < s->nbody; ++bi) {
+        const int n = s->bodies[bi].n;
+        if (ws->pre[bi]) {
+            for (i = 0; i < n; ++i) {
+                const int q = 2 * rbc__relax_pos(n, i);
+                ws->vz[q] = r[o + 2 * i] / sdt, ws->vz[q + 1] = r[o + 2 * i + 1] / sdt;
+            }
+            rbc__relax_ldl_solve(2 * n, ws->L + ob, ws->vz, ws->hz);
+            for (i = 0; i < n; ++i) {
+                const int q = 2 * rbc__relax_pos(n, i);
+                z[o + 2 * i] = ws->hz[q], z[o + 2 * i + 1] = ws->hz[q + 1];
+            }
+        } else
+            memcpy(z + o, r + o, 2 * (size_t)n * sizeof(double));
+        o += 2 * n;
+        ob += 2 * n * (RBC__RELAX_KD + 1);
+    }
+}
+
+/* GMRES(m) without restart, right-preconditioned, from x = 0: the
+   displacement into ws->z. Returns the iterations in *its. */
+static int rbc__implicit_gmres(rbc_sim *s, rbc__implicit_ws *ws, const rbc__lie_view *view, const double *b,
+                               double sdt, int *its)
+{
+    const int n2 = ws->n2, m = s->cfg.implicit_max_iterations;
+    double beta = 0, resid;
+    int i, j, k, rc;
+    *its = 0;
+    for (i = 0; i < n2; ++i) beta += b[i] * b[i];
+    beta = sqrt(beta);
+    memset(ws->z, 0, (size_t)n2 * sizeof(double));
+    if (!(beta > 0)) return RBC_SUCCESS;
+    for (i = 0; i < n2; ++i) ws->V[i] = b[i] / beta;
+    memset(ws->g, 0, (size_t)(m + 1) * sizeof(double));
+    ws->g[0] = beta;
+    resid = beta;
+    for (j = 0; j < m && resid > s->cfg.implicit_tol * beta; ++j) {
+        double *vj1 = ws->V + (size_t)(j + 1) * n2, *h = ws->Hh + (size_t)j * (m + 1), nw = 0, t;
+        rbc__implicit_precondition(s, ws, sdt, ws->V + (size_t)j * n2, ws->w);
+        if ((rc = rbc__implicit_apply(s, ws, view, ws->w, vj1)) != RBC_SUCCESS) return rc;
+        for (i = 0; i <= j; ++i) { /* modified Gram-Schmidt */
+            const double *vi = ws->V + (size_t)i * n2;
+            double d = 0;
+            for (k = 0; k < n2; ++k) d += vj1[k] * vi[k];
+            h[i] = d;
+            for (k = 0; k < n2; ++k) vj1[k] -= d * vi[k];
+        }
+        for (k = 0; k < n2; ++k) nw += vj1[k] * vj1[k];
+        h[j + 1] = sqrt(nw);
+        if (h[j + 1] > 0)
+            for (k = 0; k < n2; ++k) vj1[k] /= h[j + 1];
+        for (i = 0; i < j; ++i) { /* the earlier rotations, then a new one */
+            t = ws->cs[i] * h[i] + ws->sn[i] * h[i + 1];
+            h[i + 1] = -ws->sn[i] * h[i] + ws->cs[i] * h[i + 1];
+            h[i] = t;
+        }
+        t = hypot(h[j], h[j + 1]);
+        ws->cs[j] = t > 0 ? h[j] / t : 1.0;
+        ws->sn[j] = t > 0 ? h[j + 1] / t : 0.0;
+        h[j] = t, h[j + 1] = 0;
+        ws->g[j + 1] = -ws->sn[j] * ws->g[j];
+        ws->g[j] *= ws->cs[j];
+        resid = fabs(ws->g[j + 1]);
+        *its = j + 1;
+        if (!rbc__isfinite(resid)) break;
+    }
+    if (!(resid <= s->cfg.implicit_tol * beta)) {
+        rbc__format(s->msg, sizeof s->msg,
+                    "step %ld: the semi-implicit coupling's Krylov solve did not converge: relative residual %.3g after "
+                    "%d iterations (implicit_tol = %g, implicit_max_iterations = %d)",
+                    view->step, resid / beta, *its, s->cfg.implicit_tol, m);
+        return RBC_ERROR_NOT_CONVERGED;
+    }
+    for (i = *its - 1; i >= 0; --i) { /* H y = g, upper triangular */
+        double v = ws->g[i];
+        for (k = i + 1; k < *its; ++k) v -= ws->Hh[(size_t)k * (m + 1) + i] * ws->y[k];
+        ws->y[i] = v / ws->Hh[(size_t)i * (m + 1) + i];
+    }
+    memset(ws->w, 0, (size_t)n2 * sizeof(double));
+    for (i = 0; i < *its; ++i)
+        for (k = 0; k < n2; ++k) ws->w[k] += ws->y[i] * ws->V[(size_t)i * n2 + k];
+    rbc__implicit_precondition(s, ws, sdt, ws->w, ws->z);
+    return RBC_SUCCESS;
+}
+
+/* carve the work memory out of one allocation */
+static double *rbc__implicit_ws_init(rbc_sim *s, rbc__implicit_ws *ws)
+{
+    const int m = s->cfg.implicit_max_iterations, kd1 = RBC__RELAX_KD + 1;
+    const size_t nn = (size_t)(s->grid.ny + 1) * s->grid.nx;
+    size_t n2 = 0, nmax = 0, total, o = 0;
+    double *mem;
+    int bi;
+    for (bi = 0; bi < s->nbody; ++bi) {
+        n2 += 2 * (size_t)s->bodies[bi].n;
+        if (2 * (size_t)s->bodies[bi].n > nmax) nmax = 2 * (size_t)s->bodies[bi].n;
+    }
+    total = (size_t)(m + 1) * n2 + (size_t)(m + 1) * m + 3 * (size_t)(m + 1) + (size_t)m + 3 * n2 +
+            2 * kd1 * n2 + n2 + (size_t)s->nbody + 2 * nmax + 4 * nn + (size_t)s->nbody;
+    mem = rbc__alloc_doubles(&s->mem, total);
+    if (!mem) return NULL;
+    ws->n2 = (int)n2;
+#define RBC__TAKE(p, count) ((p) = mem + o, o += (count))
+    RBC__TAKE(ws->V, (size_t)(m + 1) * n2);
+    RBC__TAKE(ws->Hh, (size_t)(m + 1) * m);
+    RBC__TAKE(ws->cs, (size_t)m + 1);
+    RBC__TAKE(ws->sn, (size_t)m + 1);
+    RBC__TAKE(ws->g, (size_t)m + 1);
+    RBC__TAKE(ws->y, (size_t)m);
+    RBC__TAKE(ws->w, n2);
+    RBC__TAKE(ws->z, n2);
+    RBC__TAKE(ws->hv, n2);
+    RBC__TAKE(ws->A, kd1 * n2);
+    RBC__TAKE(ws->L, kd1 * n2);
+    RBC__TAKE(ws->u, n2);
+    RBC__TAKE(ws->cc, (size_t)s->nbody);
+    RBC__TAKE(ws->vz, nmax);
+    RBC__TAKE(ws->hz, nmax);
+    RBC__TAKE(ws->gx, nn);
+    RBC__TAKE(ws->gy, nn);
+    RBC__TAKE(ws->du, nn);
+    RBC__TAKE(ws->dv, nn);
+#undef RBC__TAKE
+    ws->pre = (int *)(void *)(mem + o); /* nbody doubles hold nbody ints */
+    return mem;
+}
+
+/* The velocity hook of the Lie step (>>lie): du into u'. Changes nothing
+   else (the weights at X^n go to wmid, which only a step writes). */
+static int rbc__sim_implicit_hook(void *ctx, const rbc__lie_view *view)
+{
+    rbc_sim *s = (rbc_sim *)ctx;
+    const double sdt = view->dt * s->mobility;
+    const size_t nn = (size_t)(s->grid.ny + 1) * s->grid.nx;
+    rbc__implicit_ws ws;
+    double *mem, *b;
+    int bi, i, o = 0, ob = 0, rc = RBC_SUCCESS, neg;
+    size_t k;
+    if (s->nbody == 0) return RBC_SUCCESS;
+    if (!(mem = rbc__implicit_ws_init(s, &ws))) {
+        rbc__format(s->msg, sizeof s->msg, "step %ld: out of memory for the semi-implicit coupling", view->step);
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    b = ws.w; /* the right side dt S* u', then reused */
+    for (bi = 0; bi < s->nbody && rc == RBC_SUCCESS; ++bi) {
+        rbc__body *bd = &s->bodies[bi];
+        const int n2b = 2 * bd->n;
+        for (i = 0; i < bd->n; ++i) {
+            double U, V;
+            rbc__ib_weights(&s->grid, bd->x[i], bd->y[i], &bd->wmid[i]);
+            rbc__ib_interp(&s->grid, view->up, view->vp, &bd->wmid[i], &U, &V);
+            b[o + 2 * i] = view->dt * U, b[o + 2 * i + 1] = view->dt * V;
+        }
+        if ((rc = bd->kind->stiffness(bd, ws.A + ob, ws.u + o, &ws.cc[bi])) != RBC_SUCCESS)
+            rbc__format(s->msg, sizeof s->msg, "step %ld: cell %d folded (its stiffness is not defined)", view->step, bi);
+        else
+            ws.pre[bi] = !rbc__relax_ldl(n2b, ws.A + ob, ws.L + ob, 1.0 / sdt, 1e-300, &neg) && neg == 0;
+        o += n2b;
+        ob += n2b * (RBC__RELAX_KD + 1);
+    }
+    if (rc == RBC_SUCCESS) {
+        /* the right side must survive the solve, which reuses ws.w */
+        double *rhs = rbc__alloc_doubles(&s->mem, (size_t)ws.n2);
+        if (!rhs) rc = RBC_ERROR_OUT_OF_MEMORY;
+        else {
+            memcpy(rhs, b, (size_t)ws.n2 * sizeof(double));
+            rc = rbc__implicit_gmres(s, &ws, view, rhs, sdt, &s->implicit_its);
+            rbc__free(&s->mem, rhs);
+        }
+    }
+    if (rc == RBC_SUCCESS && (rc = rbc__implicit_response(s, &ws, view, ws.z)) == RBC_SUCCESS)
+        for (k = 0; k < nn; ++k) view->up_w[k] += ws.du[k], view->vp_w[k] += ws.dv[k];
+    rbc__free(&s->mem, mem);
+    return rc;
+}
+
+/* m0: the response at the box centre (off the grid lines) to a unit force
+   there, m/s per N/m */
+static int rbc__sim_mobility(rbc_sim *s)
+{
+    const size_t nn = (size_t)(s->grid.ny + 1) * s->grid.nx;
+    const double X = 0.5 * s->grid.length + 0.3 * s->grid.h, Y = 0.5 * s->grid.height + 0.3 * s->grid.h;
+    double *a = rbc__alloc_doubles(&s->mem, 4 * nn), U = 0, V = 0;
+    rbc__ibw w;
+    int rc;
+    if (!a) {
+        rbc__format(s->msg, sizeof s->msg, "out of memory for the semi-implicit coupling");
+        return RBC_ERROR_OUT_OF_MEMORY;
+    }
+    memset(a, 0, 2 * nn * sizeof(double));
+    rbc__ib_weights(&s->grid, X, Y, &w);
+    rbc__ib_spread(&s->grid, a, a + nn, &w, 1.0, 0.0);
+    rc = rbc__fluid_response(s->fluid, a, a + nn, a + 2 * nn, a + 3 * nn);
+    if (rc == RBC_SUCCESS) rbc__ib_interp(&s->grid, a + 2 * nn, a + 3 * nn, &w, &U, &V);
+    rbc__free(&s->mem, a);
+    s->mobility = U;
+    if (rc == RBC_SUCCESS && !(U > 0 && rbc__isfinite(U))) rc = RBC_ERROR_INVALID_ARGUMENT;
+    if (rc != RBC_SUCCESS) rbc__format(s->msg, sizeof s->msg, "the fluid's self-mobility is %g m/s per N/m", U);
+    return rc;
+}
+
 /* The step is transactional (>>lie): u' goes to work arrays, the nodes' new
    positions and forces to each body's proposal arrays, and all checks
    (CFL and non-finite velocity, nodes at the walls, folds, crossings) are
@@ -4992,6 +5382,7 @@ RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
     int rc;
     if (!s) return RBC_ERROR_INVALID_ARGUMENT;
     s->msg[0] = 0;
+    s->implicit_its = 0;
     if (s->fluid->cfg.scheme == RBC_SCHEME_ORDER2) {
         rbc__order2_hooks hk;
         hk.spread = rbc__sim_spread_hook;
@@ -5000,7 +5391,8 @@ RBC_IB_DEF int rbc_sim_step(rbc_sim *s)
         hk.ctx = s;
         rc = rbc__order2_step(s->fluid, &hk);
     } else
-        rc = rbc__lie_step(s->fluid, rbc__sim_ib_hook, s);
+        rc = rbc__lie_step(s->fluid, rbc__sim_ib_hook,
+                           s->cfg.coupling == RBC_COUPLING_SEMI_IMPLICIT ? rbc__sim_implicit_hook : NULL, s);
     if (rc != RBC_SUCCESS) {
         if (!s->msg[0]) rbc__format(s->msg, sizeof s->msg, "step %ld: %s", s->nstep + 1, rbc_fluid_message(s->fluid));
         return rc;
@@ -5021,6 +5413,7 @@ RBC_IB_DEF rbc_allocator rbc_sim_allocator(const rbc_sim *s)
 RBC_IB_DEF int rbc_sim_cell_count(const rbc_sim *s) { return s ? s->nbody : 0; }
 RBC_IB_DEF double rbc_sim_time(const rbc_sim *s) { return s ? s->fluid->t : NAN; }
 RBC_IB_DEF const char *rbc_sim_message(const rbc_sim *s) { return s ? s->msg : "sim is NULL"; }
+RBC_IB_DEF int rbc_sim_implicit_iterations(const rbc_sim *s) { return s ? s->implicit_its : 0; }
 
 /* body i, or NULL with the message in the simulation's buffer (the message
    is the one field a const accessor writes; the object is never const) */

@@ -73,6 +73,7 @@ int main(void)
             rbc_sim_step(s);
             rbc_sim_cell_nodes(s, 0, &nx_, &ny_, &n);
             rbc_sim_cell_state(s, 0, &st);
+            printf("implicit iterations %d\n", rbc_sim_implicit_iterations(s));
             printf("cells: %d, n = %d, t = %g, %s, fluid %p\n", rbc_sim_cell_count(s), n, rbc_sim_time(s),
                    rbc_sim_message(s), (void *)rbc_sim_fluid(s));
             {

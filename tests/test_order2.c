@@ -92,10 +92,10 @@ static void test_order2_fluid(void)
    dt = 1, 0.5, 0.25 us. Observed order from the largest node difference
    between successive runs: order 2 above 1.8; the Lie scheme at most
    about 1 (here 0.4: still far from its asymptote, as E5's 0.76). */
-static rbc_sim *order2_cell_sim(int scheme, double dt)
+static rbc_sim *order2_cell_sim_k(int scheme, int coupling, double dt, double k)
 {
     rbc_sim_config c = rbc_sim_config_init();
-    rbc_membrane m = rbc_membrane_init(40, 1.5e-6, 3e-10, 0.8);
+    rbc_membrane m = rbc_membrane_init(40, 1.5e-6, k, 0.8);
     rbc_relax_config rc = rbc_relax_config_init(0.8);
     rbc_sim *s = NULL;
     double rx[40], ry[40], px[40], py[40];
@@ -111,6 +111,7 @@ static rbc_sim *order2_cell_sim(int scheme, double dt)
     c.fluid.nx = c.fluid.ny = 64;
     c.fluid.dt = dt;
     c.fluid.scheme = scheme;
+    c.coupling = coupling;
     rbc_fluid_config_set_shear_rate(&c.fluid, 500);
     if (rbc_sim_create(&c, NULL, &s, msg, sizeof msg) != RBC_SUCCESS || rbc_sim_add_cell(s, &m, px, py, NULL)) {
         CHECK(0, "set-up: %s %s", msg, s ? rbc_sim_message(s) : "");
@@ -118,6 +119,11 @@ static rbc_sim *order2_cell_sim(int scheme, double dt)
         return NULL;
     }
     return s;
+}
+
+static rbc_sim *order2_cell_sim(int scheme, double dt)
+{
+    return order2_cell_sim_k(scheme, RBC_COUPLING_EXPLICIT, dt, 3e-10);
 }
 
 static int order2_cell_run(int scheme, double dt, double *x, double *y)
@@ -231,8 +237,47 @@ static void test_order2_restart(void)
     rbc_sim_destroy(b);
 }
 
+/* A membrane 20 x stiffer than E5's, k = 1e-9 J/m, at dt = 1 us (the cell
+   of the order-2 test in shear): the explicit coupling blows up (the
+   control: it must, within 2 ms, or the test shows nothing), the
+   semi-implicit one runs 2 ms with the area within 0.1 % and the
+   perimeter within 0.5 % (the paper's bounds) and the nodes moving with
+   the fluid: each node's velocity is u' interpolated, so the consistency
+   is exact, and the area's drift is the explicit step's own (~1e-6). */
+static void test_semi_implicit_stiff(void)
+{
+    rbc_sim *a = order2_cell_sim_k(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, 1e-6, 1e-9);
+    rbc_sim *b = order2_cell_sim_k(RBC_SCHEME_LIE, RBC_COUPLING_SEMI_IMPLICIT, 1e-6, 1e-9);
+    rbc_cell_state st;
+    double A0, P0, da = 0, dp = 0;
+    int k, rc = RBC_SUCCESS, blew = -1, its = 0, itmax = 0;
+    if (!a || !b) goto done;
+    for (k = 0; k < 2000 && blew < 0; ++k)
+        if (rbc_sim_step(a) != RBC_SUCCESS) blew = k + 1;
+    rbc_sim_cell_state(b, 0, &st);
+    A0 = st.measures.area, P0 = st.measures.perimeter;
+    for (k = 0; k < 2000 && rc == RBC_SUCCESS; ++k) {
+        if ((rc = rbc_sim_step(b)) != RBC_SUCCESS) break;
+        rbc_sim_cell_state(b, 0, &st);
+        da = fmax(da, fabs(st.measures.area / A0 - 1));
+        dp = fmax(dp, fabs(st.measures.perimeter / P0 - 1));
+        its += rbc_sim_implicit_iterations(b);
+        if (rbc_sim_implicit_iterations(b) > itmax) itmax = rbc_sim_implicit_iterations(b);
+    }
+    NOTE("k = 1e-9 J/m at 1 us: explicit %s%d; semi-implicit %d steps, max |dA/A| %.2e, max |dP/P| %.2e, Krylov "
+         "iterations %.1f per step (max %d)",
+         blew > 0 ? "blows up at step " : "runs ", blew > 0 ? blew : 2000, k, da, dp, its / (double)(k ? k : 1), itmax);
+    CHECK(blew > 0, "the explicit control did not blow up: the test shows nothing");
+    CHECK(rc == RBC_SUCCESS, "semi-implicit: %s", rbc_sim_message(b));
+    CHECK(da <= 1e-3 && dp <= 5e-3, "semi-implicit: area %.3g, perimeter %.3g", da, dp);
+done:
+    rbc_sim_destroy(a);
+    rbc_sim_destroy(b);
+}
+
 #define ORDER2_TESTS                                                                                     \
     {"order2: the fluid converges at second order in dt (Lie at first)", test_order2_fluid},              \
         {"order2: a cell in shear converges at second order in dt (Lie at first)", test_order2_cell},    \
         {"order2: its steady state does not depend on dt", test_order2_steady},                           \
-        {"order2: checkpoint restart is bit-identical", test_order2_restart},
+        {"order2: checkpoint restart is bit-identical", test_order2_restart},                               \
+        {"semi-implicit: a membrane 20 x stiffer is stable at 1 us", test_semi_implicit_stiff},

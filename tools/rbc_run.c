@@ -134,6 +134,10 @@ static int apply_keys(const kvlist *list, params *p)
         fprintf(stderr, "rbc_run: moduli='%s': must be paper or continuum\n", p->moduli);
         return 2;
     }
+    if (strcmp(p->coupling, "explicit") && strcmp(p->coupling, "semi_implicit")) {
+        fprintf(stderr, "rbc_run: coupling='%s': must be explicit or semi_implicit\n", p->coupling);
+        return 2;
+    }
     if (strcmp(p->scheme, "lie") && strcmp(p->scheme, "order2")) {
         fprintf(stderr, "rbc_run: scheme='%s': must be lie or order2\n", p->scheme);
         return 2;
@@ -256,6 +260,7 @@ static int create_sim(run *r, rbc_sim_config *sc)
     sc->fluid.density = p->rho;
     sc->fluid.cfl_max = p->cfl;
     sc->fluid.scheme = strcmp(p->scheme, "order2") ? RBC_SCHEME_LIE : RBC_SCHEME_ORDER2;
+    sc->coupling = strcmp(p->coupling, "semi_implicit") ? RBC_COUPLING_EXPLICIT : RBC_COUPLING_SEMI_IMPLICIT;
     rbc_fluid_config_set_shear_rate(&sc->fluid, p->shear_rate);
     sc->fluid.body_force_x = p->dpdx;
     if (rbc_sim_create(sc, NULL, &r->sim, r->msg, sizeof r->msg) != RBC_SUCCESS) return fail(2, r->msg);

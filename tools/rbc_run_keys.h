@@ -14,7 +14,7 @@
 #include <string.h>
 
 typedef struct params {
-    char casename[32], out[1024], restart[1024], moduli[16], scheme[16];
+    char casename[32], out[1024], restart[1024], moduli[16], scheme[16], coupling[16];
     double t_end, dt, width, height, shear_rate, mu, rho, cfl, s_star, kl, kb, ks, radius, y0, dpdx, re, t_stop,
         stop_center, stretch_modulus, bend_modulus;
     int grid, nodes, cells, every, vtk, png, png_width, marker, check, checkpoint_every, minimize;
@@ -39,6 +39,9 @@ static const key keys[] = {
                    "and nodes from the grid (spacing 1.85 h) unless given", 2, offsetof(params, moduli), 0, 0, 0},
     {"scheme", "", "lie: the paper's Lie splitting, first order; order2: incremental pressure, Crank-Nicolson, "
                    "midpoint immersed boundary (second order in dt)", 2, offsetof(params, scheme), 0, 0, 0},
+    {"coupling", "", "explicit: the membrane forces explicit in time (the paper's); semi_implicit: linearized "
+                     "implicit forces, stable for stiff membranes at large dt (scheme=lie)", 2,
+     offsetof(params, coupling), 0, 0, 0},
     KD(stretch_modulus, "J/m^2", 0, 1e3, 1, "with moduli=continuum: K_s (k_l = K_s l0); default: the case's kl at N = 76"),
     KD(bend_modulus, "J", 0, 1e-6, 1, "with moduli=continuum: B (k_b = 4 B/l0); default: the case's kb at N = 76"),
     KD(t_end, "s", 0, 100, 1, "simulated time"),
@@ -142,6 +145,7 @@ static void defaults(params *p, const char *c)
     if (cs->k > 0) p->kl = p->kb = cs->k;
     snprintf(p->moduli, sizeof p->moduli, "paper");
     snprintf(p->scheme, sizeof p->scheme, "lie");
+    snprintf(p->coupling, sizeof p->coupling, "explicit");
     { /* the continuum moduli of the case's cell, N = 76 (rbc_membrane_init_continuum) */
         const double l0 = 2 * p->radius * sin(3.14159265358979323846 / p->nodes);
         p->stretch_modulus = p->kl / l0;
@@ -316,6 +320,7 @@ static int set_key(params *p, const kv *e)
                            : !strcmp(keys[k].name, "out")    ? sizeof p->out
                            : !strcmp(keys[k].name, "moduli") ? sizeof p->moduli
                            : !strcmp(keys[k].name, "scheme") ? sizeof p->scheme
+                           : !strcmp(keys[k].name, "coupling") ? sizeof p->coupling
                                                              : sizeof p->restart;
         if (!*e->val || strlen(e->val) >= cap) {
             fprintf(stderr, "rbc_run: %s: %s='%s': empty or too long\n", e->where, e->key, e->val);
