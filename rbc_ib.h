@@ -5554,7 +5554,8 @@ static int rbc__out_close(rbc__out *o, char *msg, size_t n)
 /* >>checkpoint ---------------------------------------------------------------
    File: "RBCIBCKP" | u32 version | u32 byte-order mark 0x01020304 |
          u64 payload bytes | payload | u32 CRC-32 of the payload (>>serial).
-   Payload: the fluid (its config, then t, step, stats, u, v, p, fx, fy and
+   Payload: (version 3 on) the coupling: i64 coupling, f64 implicit_tol,
+   i64 implicit_max_iterations; the fluid (its config, then t, step, stats, u, v, p, fx, fy and
    its viscosity field if it has one: >>fluid_api), the simulation (check_every, step, body count), then per
    body: i64 kind tag (version 2 on), i64 nodes, the kind's parameters,
    6n doubles x, y, fx, fy, ux, uy, i64 "spread", the kind's state.
@@ -5604,6 +5605,8 @@ RBC_IB_DEF int rbc_sim_save(const rbc_sim *s, const char *path, char *msg, size_
     }
     memset(&b, 0, sizeof b);
     b.mem = &s->mem;
+    rbc__put_i(&b, s->cfg.coupling), rbc__put_d(&b, s->cfg.implicit_tol); /* version 3 on */
+    rbc__put_i(&b, s->cfg.implicit_max_iterations);
     rbc__fluid_save(&b, s->fluid);
     rbc__put_i(&b, s->cfg.check_every), rbc__put_i(&b, s->nstep), rbc__put_i(&b, s->nbody);
     for (bi = 0; bi < s->nbody; ++bi) rbc__body_save(&b, &s->bodies[bi]);
@@ -5761,6 +5764,10 @@ RBC_IB_DEF int rbc_sim_load(const char *path, const rbc_allocator *allocator, rb
     b.mem = &mem;
     if ((rc = rbc__ckp_read(path, &b, &version, msg, n)) != RBC_SUCCESS) goto done;
     cfg = rbc_sim_config_init();
+    if (version >= 3) {
+        cfg.coupling = (int)rbc__get_i(&b), cfg.implicit_tol = rbc__get_d(&b);
+        cfg.implicit_max_iterations = (int)rbc__get_i(&b);
+    }
     rbc__get_fluid_config(&b, &cfg.fluid, version);
     rc = RBC_ERROR_FORMAT;
     if (b.bad) {

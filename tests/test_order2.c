@@ -205,16 +205,14 @@ static void test_order2_steady(void)
     CHECK(fabs(umax[1][0] - exact) <= 1e-6 * exact, "order 2: centre-line %.9e m/s, exact %.9e", umax[1][0], exact);
 }
 
-/* save at step 20, load, 10 more steps: bit-identical to 30 steps straight
-   (the midpoint velocity and p^{n-1/2} are state, version 3 keeps them) */
-static void test_order2_restart(void)
+static void order2_restart_case(int scheme, int coupling, double k)
 {
-    rbc_sim *a = order2_cell_sim(RBC_SCHEME_ORDER2, 1e-6), *b = NULL;
+    rbc_sim *a = order2_cell_sim_k(scheme, coupling, 1e-6, k), *b = NULL;
     const double *xa, *ya, *xb, *yb;
     char msg[256];
-    int k, n, same = 1, rc = RBC_SUCCESS;
+    int i, n, same = 1, rc = RBC_SUCCESS;
     if (!a) return;
-    for (k = 0; k < 20; ++k) rc |= rbc_sim_step(a);
+    for (i = 0; i < 20; ++i) rc |= rbc_sim_step(a);
     CHECK(rc == RBC_SUCCESS, "step: %s", rbc_sim_message(a));
     CHECK(rbc_sim_save(a, "build/order2.ckp", msg, sizeof msg) == RBC_SUCCESS, "save: %s", msg);
     CHECK(rbc_sim_load("build/order2.ckp", NULL, &b, msg, sizeof msg) == RBC_SUCCESS, "load: %s", msg);
@@ -222,19 +220,31 @@ static void test_order2_restart(void)
         rbc_sim_destroy(a);
         return;
     }
-    CHECK(rbc_fluid_config_get(rbc_sim_fluid(b)).scheme == RBC_SCHEME_ORDER2, "the scheme was not restored");
-    for (k = 0; k < 10; ++k) rc |= rbc_sim_step(a), rc |= rbc_sim_step(b);
+    CHECK(rbc_fluid_config_get(rbc_sim_fluid(b)).scheme == scheme, "the scheme was not restored");
+    for (i = 0; i < 10; ++i) rc |= rbc_sim_step(a), rc |= rbc_sim_step(b);
     CHECK(rc == RBC_SUCCESS, "step: %s %s", rbc_sim_message(a), rbc_sim_message(b));
+    CHECK(rbc_sim_implicit_iterations(a) == rbc_sim_implicit_iterations(b), "Krylov iterations %d vs %d",
+          rbc_sim_implicit_iterations(a), rbc_sim_implicit_iterations(b));
     rbc_sim_cell_nodes(a, 0, &xa, &ya, &n);
     rbc_sim_cell_nodes(b, 0, &xb, &yb, &n);
-    for (k = 0; k < n; ++k) same &= xa[k] == xb[k] && ya[k] == yb[k];
-    for (k = 0; k < 65 * 64; ++k)
-        same &= rbc_fluid_velocity_x(rbc_sim_fluid(a))[k] == rbc_fluid_velocity_x(rbc_sim_fluid(b))[k];
-    for (k = 0; k < 33 * 32; ++k) same &= rbc_fluid_pressure(rbc_sim_fluid(a))[k] == rbc_fluid_pressure(rbc_sim_fluid(b))[k];
-    NOTE("restart after 20 steps, 10 more: %s", same ? "identical" : "differs");
-    CHECK(same, "the restarted order-2 run differs from the straight run");
+    for (i = 0; i < n; ++i) same &= xa[i] == xb[i] && ya[i] == yb[i];
+    for (i = 0; i < 65 * 64; ++i)
+        same &= rbc_fluid_velocity_x(rbc_sim_fluid(a))[i] == rbc_fluid_velocity_x(rbc_sim_fluid(b))[i];
+    for (i = 0; i < 33 * 32; ++i) same &= rbc_fluid_pressure(rbc_sim_fluid(a))[i] == rbc_fluid_pressure(rbc_sim_fluid(b))[i];
+    NOTE("%s, %s coupling: restart after 20 steps, 10 more: %s", scheme ? "order2" : "lie",
+         coupling ? "semi-implicit" : "explicit", same ? "identical" : "differs");
+    CHECK(same, "the restarted run differs from the straight run");
     rbc_sim_destroy(a);
     rbc_sim_destroy(b);
+}
+
+/* save at step 20, load, 10 more steps: bit-identical to 30 steps straight
+   (p^{n-1/2}, the start-up count and the coupling are in the checkpoint;
+   the mobility m0 is recomputed the same way) */
+static void test_order2_restart(void)
+{
+    order2_restart_case(RBC_SCHEME_ORDER2, RBC_COUPLING_EXPLICIT, 3e-10);
+    order2_restart_case(RBC_SCHEME_LIE, RBC_COUPLING_SEMI_IMPLICIT, 1e-9);
 }
 
 /* A membrane 20 x stiffer than E5's, k = 1e-9 J/m, at dt = 1 us (the cell
@@ -279,5 +289,5 @@ done:
     {"order2: the fluid converges at second order in dt (Lie at first)", test_order2_fluid},              \
         {"order2: a cell in shear converges at second order in dt (Lie at first)", test_order2_cell},    \
         {"order2: its steady state does not depend on dt", test_order2_steady},                           \
-        {"order2: checkpoint restart is bit-identical", test_order2_restart},                               \
+        {"order2, semi-implicit: checkpoint restart is bit-identical", test_order2_restart},                               \
         {"semi-implicit: a membrane 20 x stiffer is stable at 1 us", test_semi_implicit_stiff},
