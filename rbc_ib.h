@@ -1369,7 +1369,7 @@ struct rbc_fluid {
     double *w[8];       /* fine work arrays                                     */
     double *advect_tb;  /* advection corner contributions, 2 rows x 8 x nx      */
     double *proj_cs;    /* divergence corner sums, 4 x coarse squares           */
-    double *cwork;      /* coarse work: 2 * ncnode                              */
+    double *cwork;      /* coarse work: 3 * ncnode (psi, scratch, psi saved)    */
     double *zbuf[2];    /* FFT buffers: max(2 nx (ny-1), 2 ncx ncy) doubles     */
     /* projection operator S in stencil form: s[J][dJ+2][dI+2] = S((dI,J+dJ),(0,J)) */
     double *stencil;
@@ -2632,7 +2632,9 @@ static int rbc__fluid_response(void *fluid, const double *gx, const double *gy, 
 {
     rbc_fluid *f = (rbc_fluid *)fluid;
     const rbc_fluid_config keep = f->cfg;
+    double *saved = f->cwork + 2 * (size_t)f->ncnode;
     int rc;
+    memcpy(saved, f->cwork, (size_t)f->ncnode * sizeof(double)); /* the step's psi */
     f->cfg.wall_speed_bottom = f->cfg.wall_speed_top = 0;
     f->cfg.body_force_x = f->cfg.body_force_y = 0;
     memset(du, 0, (size_t)f->nnode * sizeof(double));
@@ -2642,6 +2644,7 @@ static int rbc__fluid_response(void *fluid, const double *gx, const double *gy, 
     rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f, du, dv, gx, gy, du, dv)
                                            : rbc__diff_solve_ref(f, du, dv, gx, gy, du, dv);
     if (rc == RBC_SUCCESS) rc = rbc__project_in_place(f, du, dv); /* walls 0 */
+    memcpy(f->cwork, saved, (size_t)f->ncnode * sizeof(double));
     f->cfg = keep;
     return rc;
 }
@@ -2715,7 +2718,7 @@ static int rbc__lie_step(rbc_fluid *f, rbc__force_hook hook, rbc__force_hook vel
        (c) rho (u~ - u_a)/dt + mu K (u~ + u_a)/2 = h^2 f* + G p^{n-1/2},
            as w = (2 alpha + mu K)^{-1} (2 alpha u_a + h^2 f* + G p), u~ = 2 w - u_a
        (d) u-bar = P w (the midpoint velocity, discretely divergence-free);
-           P u~ by (16) with psi:  p^{n+1/2} = p^{n-1/2} - (rho h^2/dt) psi
+           P u~ by (16) with psi:  p^{n+1/2} = p^{n-1/2} - (rho h^2/dt) psi - (mu/2) div u~
        (e) X^{n+1} = X^n + dt S*(X*) u-bar
        (f) u^{n+1} = P u~ advected over dt/2 by itself                    (17)
 
@@ -2738,6 +2741,32 @@ static int rbc__lie_step(rbc_fluid *f, rbc__force_hook hook, rbc__force_hook vel
    a work array (the user's rbc_fluid_force_x/_y is added to it, never
    written). The public sub-steps keep their meaning with the factors of
    this scheme: rbc_fluid_diffuse makes a backward-Euler step of dt/2. */
+/* The rotational form of the increment (Timmermans, Minev & Van de Vosse,
+   Int. J. Numer. Meth. Fluids 22, 1996; Guermond & Shen, Math. Comp. 73,
+   2004): p^{n+1/2} = p^{n-1/2} + phi - (mu/2) div u~ (mu/2: the implicit
+   half of Crank-Nicolson), div u~ the L2 projection onto the pressure
+   space, B u~ over the lumped coarse mass (2h)^2 (half on the walls). The
+   standard form, without the term, imposes the artificial dp/dn = dp^0/dn
+   on the walls: a numerical boundary layer that left E5's migration first
+   order in dt (differences between dt = 1, 0.5, 0.25 us in the ratio 1.9
+   after 1 ms; with the term 11, and below the runs' resolution after). The
+   correction is shifted to zero mean, as p. */
+static void rbc__pressure_rotational(rbc_fluid *f, const double *divu)
+{
+    const double c = 0.5 * f->cfg.viscosity / (4 * f->h * f->h);
+    double wsum = 0, mean = 0;
+    int J, I;
+    for (J = 0; J < f->ncy; ++J) {
+        const double wJ = (J == 0 || J == f->ncy - 1) ? 0.5 : 1.0;
+        for (I = 0; I < f->ncx; ++I) mean += -c * divu[J * f->ncx + I], wsum += wJ; /* wJ (-c B u~/wJ) */
+    }
+    mean /= wsum;
+    for (J = 0; J < f->ncy; ++J) {
+        const double wJ = (J == 0 || J == f->ncy - 1) ? 0.5 : 1.0;
+        for (I = 0; I < f->ncx; ++I) f->p[J * f->ncx + I] += -c * divu[J * f->ncx + I] / wJ - mean;
+    }
+}
+
 /* Start-up (Rannacher, Numer. Math. 43, 1984): Crank-Nicolson keeps the
    stiff modes of non-smooth data (walls started impulsively, a body force
    switched on) with amplification near -1, which costs the order. The
@@ -2820,6 +2849,7 @@ static int rbc__order2_step(rbc_fluid *f, const rbc__order2_hooks *hk)
     } else
         for (k = lo; k < hi; ++k) f->up[k] = 2 * wu[k] - ax[k], f->vp[k] = 2 * wv[k] - ay[k]; /* u~ */
     if ((rc = rbc__project_in_place(f, wu, wv)) != RBC_SUCCESS) return rc;                        /* (d) */
+    rbc__apply_div(f, f->up, f->vp, f->cwork + f->ncnode); /* B u~, for the rotational term */
     if ((rc = rbc__project_in_place(f, f->up, f->vp)) != RBC_SUCCESS) return rc;                  /* psi kept */
     if ((rc = rbc__stage_advection_plan(f, f->up, f->vp, NULL, NULL, 0.5 * dt, &pb)) != RBC_SUCCESS) return rc;
     if (hk) { /* (e) */
@@ -2829,6 +2859,7 @@ static int rbc__order2_step(rbc_fluid *f, const rbc__order2_hooks *hk)
     /* -- every check has passed: commit -- */
     f->stats = pb.stats.cfl >= pa.stats.cfl ? pb.stats : pa.stats;
     rbc__pressure_from_psi(f, 1);
+    rbc__pressure_rotational(f, f->cwork + f->ncnode);
     rx = f->up, ry = f->vp;
     if (pb.stats.max_speed > 0.0) rbc__advect_to(f, f->up, f->vp, f->up, f->vp, 0.5 * dt, pb.Q, &rx, &ry); /* (f) */
     memcpy(f->u + lo, rx + lo, (hi - lo) * sizeof(double));
@@ -2941,7 +2972,7 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
     if (cfg->scheme == RBC_SCHEME_ORDER2) {
         for (i = 0; i < 6; ++i) RBC__ALLOC(f->o2[i], f->nnode);
     }
-    RBC__ALLOC(f->cwork, 2 * (size_t)f->ncnode);
+    RBC__ALLOC(f->cwork, 3 * (size_t)f->ncnode);
     RBC__ALLOC(f->advect_tb, (size_t)2 * RBC__TB_FIELDS * f->nx);
     RBC__ALLOC(f->proj_cs, (size_t)4 * f->ncx * (f->ncy - 1));
     RBC__ALLOC(f->stencil, (size_t)f->ncy * 25);
