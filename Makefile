@@ -17,7 +17,7 @@ B       := build
 # the benchmark is built for this machine: vectorized for its CPU
 BENCH_CFLAGS ?= -O3 -march=native
 
-.PHONY: all mutate mutate-ci test test-begin test-tsan test-bad-input test-api-list test-links test-reference test-openblas test-io test-run-keys test-asan fuzz fuzz-replay validate paper demo bench deps compile-check cc-lines clean
+.PHONY: all mutate mutate-ci test test-ellipse test-begin test-tsan test-bad-input test-api-list test-links test-reference test-openblas test-io test-run-keys test-asan fuzz fuzz-replay validate paper demo bench deps compile-check cc-lines clean
 
 all: $(B)/run_tests $(B)/fluid_channel $(B)/rbc_bench $(B)/rbc_run
 
@@ -105,6 +105,13 @@ test-io: $(B)/io_fixture
 	   cat $(B)/vtk.log; grep -h '^SKIPPED' $(B)/vtk.log >> $(B)/skipped; [ $$rc -eq 0 ]; \
 	 else echo "SKIPPED: vtk-check: /usr/bin/python3 not found" | tee -a $(B)/skipped; fi
 
+# the relaxing ellipse, short (tools/ellipse.c, docs/ellipse.md; ~3 s)
+$(B)/ellipse_short: tests/ellipse_short.c rbc_ib.h | deps $(B)
+	$(CC) -std=c99 $(BENCH_CFLAGS) $(WARN) -o $@ tests/ellipse_short.c $(LIBS)
+
+test-ellipse: $(B)/ellipse_short
+	@$(B)/ellipse_short
+
 test-run-keys: $(B)/rbc_run
 	@bash tests/run_keys.sh $(B)/rbc_run
 
@@ -188,7 +195,7 @@ test-begin: | $(B)
 	@rm -f $(B)/skipped; touch $(B)/skipped
 	@command -v clang >/dev/null || echo "SKIPPED: compile-check, fuzz: clang not installed (apt-get install clang)" | tee -a $(B)/skipped
 
-test: test-begin test-api-list test-links compile-check cc-lines test-openblas test-io test-run-keys test-reference test-bad-input test-asan test-tsan fuzz-replay $(B)/run_tests
+test: test-begin test-api-list test-links compile-check cc-lines test-openblas test-io test-run-keys test-reference test-ellipse test-bad-input test-asan test-tsan fuzz-replay $(B)/run_tests
 	@RBC_TEST_SKIPPED=$$(grep -c '^SKIPPED' $(B)/skipped) $(B)/run_tests
 
 # mutation testing: every mutant of tests/mutants/list must be killed by

@@ -18,11 +18,12 @@
    >>projection (16), >>advection (17), >>diffusion (18) and >>lie, the
    step that strings them together with one force hook between (16) and
    (17); >>order2 (the second-order step: incremental pressure,
-   Crank-Nicolson, midpoint immersed boundary); >>membrane (the spring chain), >>relax, >>ib (the transfer (8),
-   (11), (12)), >>bodies (one table of functions per kind of immersed body;
-   >>membrane_body is the first kind), >>sim (the coupled step);
-   >>checkpoint; >>output (the writers, which read the simulation through
-   the public API only).
+   Crank-Nicolson, midpoint immersed boundary); >>membrane (the spring
+   chain), >>relax, >>ib (the transfer (8), (11), (12)), >>bodies (one
+   table of functions per kind of immersed body; >>membrane_body is the
+   first kind), >>implicit (the semi-implicit coupling of stiff
+   membranes), >>sim (the coupled step); >>checkpoint; >>output (the
+   writers, which read the simulation through the public API only).
 
    Building
    --------
@@ -2757,12 +2758,12 @@ static void rbc__pressure_rotational(rbc_fluid *f, const double *divu)
     double wsum = 0, mean = 0;
     int J, I;
     for (J = 0; J < f->ncy; ++J) {
-        const double wJ = (J == 0 || J == f->ncy - 1) ? 0.5 : 1.0;
+        const double wJ = (J > 0 && J < f->ncy - 1) ? 1.0 : 0.5; /* trapezoid */
         for (I = 0; I < f->ncx; ++I) mean += -c * divu[J * f->ncx + I], wsum += wJ; /* wJ (-c B u~/wJ) */
     }
     mean /= wsum;
     for (J = 0; J < f->ncy; ++J) {
-        const double wJ = (J == 0 || J == f->ncy - 1) ? 0.5 : 1.0;
+        const double wJ = (J > 0 && J < f->ncy - 1) ? 1.0 : 0.5; /* trapezoid */
         for (I = 0; I < f->ncx; ++I) f->p[J * f->ncx + I] += -c * divu[J * f->ncx + I] / wJ - mean;
     }
 }
@@ -6663,7 +6664,10 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
      next   rbc_fluid_config.scheme = RBC_SCHEME_ORDER2 (>>order2: incremental
             pressure, Crank-Nicolson, Strang-ordered half advections,
             midpoint immersed boundary; second order in dt); checkpoint
-            version 3 (the scheme in the config; versions 1 and 2 load);
+            version 3 (the scheme and the coupling; versions 1 and 2 load);
+            rbc_sim_config.coupling = RBC_COUPLING_SEMI_IMPLICIT (>>implicit:
+            linearized implicit membrane forces, GMRES on the nodes'
+            displacements; rbc_sim_implicit_iterations);
             rbc_curve_distance (shapes compared as curves, not node
             chains). The Lie scheme's results are bit-identical.
      0.2.0  the Lie step as named stages with one force hook (rbc_fluid_step

@@ -36,6 +36,11 @@ t0=$(date +%s)
     echo "migdt_${s}_5e-7 case=migrate s_star=$s dt=5e-7 t_end=0.02 every=2000 vtk=0 png=0"
     echo "migdt_${s}_2.5e-7 case=migrate s_star=$s dt=2.5e-7 t_end=0.02 every=4000 vtk=0 png=0"; done
   echo "migrho_1.00_250 case=migrate s_star=1.00 rho=250 dt=2.5e-7 t_end=0.02 every=4000 vtk=0 png=0"
+  # the second-order step (scheme=order2) at the same three dt; the stiff
+  # membrane with the semi-implicit coupling at 1 us (Lie scheme)
+  for dt in 1e-6 5e-7 2.5e-7; do
+    echo "migo2_0.55_$dt case=migrate s_star=0.55 dt=$dt scheme=order2 t_end=0.02 every=4000 vtk=0 png=0"; done
+  echo "migsi_0.55 case=migrate s_star=0.55 kl=1e-9 kb=1e-9 coupling=semi_implicit t_end=0.02 every=1000 vtk=0 png=0"
   # E3: tank-treading frequency against shear rate, 23 cP, k = 3e-10 J/m
   for g in 250 500 750 1000 1500; do
     te=$(awk -v g=$g 'BEGIN{printf "%.4f", 0.02 + 1.6/(0.04*g)}')
@@ -261,6 +266,18 @@ for s in 0.55 1.00; do
   e5dt_rows+=$(awk -v a=$a -v b=$b -v c=$c -v s=$s 'BEGIN { p = log((b - a) / (c - b)) / log(2); lim = c + (c - b) / (2 ^ p - 1);
     printf "| %s | %.3f | %.3f | %.3f | %.2f | %.3f | %.0f %% |", s, a, b, c, p, lim, 100 * (lim - a) / lim }')$'\n'
 done
+# order 2: the same table; differences below 1e-4 of the rise are not resolved by the runs
+o2_row=""
+if [ -f "$O/migo2_0.55_1e-6/series.csv" ] && [ -f "$O/migo2_0.55_5e-7/series.csv" ] && [ -f "$O/migo2_0.55_2.5e-7/series.csv" ]; then
+  a=$(rise20 "$O/migo2_0.55_1e-6/series.csv"); b=$(rise20 "$O/migo2_0.55_5e-7/series.csv"); c=$(rise20 "$O/migo2_0.55_2.5e-7/series.csv")
+  o2_row=$(awk -v a=$a -v b=$b -v c=$c 'BEGIN { d1 = a - b; d2 = b - c; t = 1e-4 * c; if (d1 < 0) d1 = -d1; if (d2 < 0) d2 = -d2
+    if (d1 < t && d2 < t) printf "| 0.55, order2 | %.4f | %.4f | %.4f | not resolved (differences %.1e, %.1e um) | %.4f (0.25 us) | %.2f %% |", a, b, c, a - b, b - c, c, 100 * (a - c) / c
+    else { p = log((a - b) / (b - c)) / log(2); lim = c + (c - b) / (2 ^ p - 1); printf "| 0.55, order2 | %.4f | %.4f | %.4f | %.2f | %.4f | %.2f %% |", a, b, c, p, lim, 100 * (lim - a) / lim } }')
+fi
+si_line=""
+if [ -f "$O/migsi_0.55/series.csv" ] && [ -f "$O/migstiff_0.55/series.csv" ]; then
+  si_line="Semi-implicit coupling (Lie scheme), k = 1e-9 J/m, s* = 0.55, dt = 1 us: rise over 20 ms $(rise20 "$O/migsi_0.55/series.csv") um, against $(rise20 "$O/migstiff_0.55/series.csv") um explicit at dt = 0.25 us (the explicit coupling blows up at 1 us)."
+fi
 rho_line=""
 if [ -f "$O/migrho_1.00_250/series.csv" ] && [ -f "$O/mig_1.00/series.csv" ] && [ -f "$O/migdt_1.00_2.5e-7/series.csv" ]; then
   rho_line="Inertia check, s* = 1.0, rise over 20 ms: rho = 1000 kg/m^3 and dt = 1 us $(rise20 "$O/mig_1.00/series.csv") um; rho = 250 and dt = 0.25 us (the same nu dt) $(rise20 "$O/migrho_1.00_250/series.csv") um; rho = 1000 and dt = 0.25 us $(rise20 "$O/migdt_1.00_2.5e-7/series.csv") um."
@@ -473,7 +490,10 @@ two halvings, the observed order and the Richardson limit dt -> 0:
 
 | s* | dt = 1 us | 0.5 us | 0.25 us | order | limit | error at 1 us |
 | --- | --- | --- | --- | --- | --- | --- |
-$e5dt_rows
+$e5dt_rows$o2_row
+
+The second-order step (`scheme=order2`, last row) at the same dt; the Lie rows are the paper's scheme.
+$si_line
 $rho_line
 
 A 20x stiffer membrane, k_l = k_b = 1e-9 J/m (k_s = 1e4 k_b), dt = 0.25 us
