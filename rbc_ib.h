@@ -1365,12 +1365,12 @@ struct rbc_fluid {
     double *mu_tri;     /* viscosity per fine triangle, or NULL: cfg.viscosity */
     double dt_diff;     /* the backward-Euler step the diffusion factors are for:
                            cfg.dt (Lie), cfg.dt/2 (order 2: Crank-Nicolson)   */
-    double *o2[6];      /* order 2 work: IB force density, load, midpoint       */
+    double *o2[6];      /* order 2 work: the load, G p/h^2, the midpoint w      */
     int o2_start;       /* order 2: steps left to start with backward Euler    */
     double *w[8];       /* fine work arrays                                     */
     double *advect_tb;  /* advection corner contributions, 2 rows x 8 x nx      */
     double *proj_cs;    /* divergence corner sums, 4 x coarse squares           */
-    double *cwork;      /* coarse work: 3 * ncnode (psi, scratch, psi saved)    */
+    double *cwork;      /* coarse work: 2 * ncnode (psi; B u~ or a response's psi) */
     double *zbuf[2];    /* FFT buffers: max(2 nx (ny-1), 2 ncx ncy) doubles     */
     /* projection operator S in stencil form: s[J][dJ+2][dI+2] = S((dI,J+dJ),(0,J)) */
     double *stencil;
@@ -1820,13 +1820,17 @@ static void rbc__set_walls(rbc_fluid *f, double *u, double *v)
     }
 }
 
-/* (u, v) <- the projection of (u, v) with the walls set to g, in place;
-   psi into f->cwork. Uses f->w[6], f->w[7]. */
-static int rbc__project_in_place(rbc_fluid *f, double *u, double *v)
+/* (u, v) <- the projection of (u, v), in place, with the walls set to g
+   (homog: to 0); psi into the coarse array psi. Uses f->w[6], f->w[7]. */
+static int rbc__project_in_place(rbc_fluid *f, double *u, double *v, double *psi, int homog)
 {
-    double *psi = f->cwork;
     int rc;
-    rbc__set_walls(f, u, v);
+    if (homog) {
+        memset(u, 0, (size_t)f->nx * sizeof(double)), memset(v, 0, (size_t)f->nx * sizeof(double));
+        memset(u + (size_t)f->ny * f->nx, 0, (size_t)f->nx * sizeof(double));
+        memset(v + (size_t)f->ny * f->nx, 0, (size_t)f->nx * sizeof(double));
+    } else
+        rbc__set_walls(f, u, v);
     rbc__apply_div(f, u, v, psi);
     rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__proj_solve_fast(f, psi) : rbc__proj_solve_ref(f, psi);
     if (rc != RBC_SUCCESS) return rc;
@@ -1843,15 +1847,11 @@ static int rbc__stage_projection(rbc_fluid *f)
 {
     memcpy(f->up, f->u, (size_t)f->nnode * sizeof(double));
     memcpy(f->vp, f->v, (size_t)f->nnode * sizeof(double));
-    return rbc__project_in_place(f, f->up, f->vp);
+    return rbc__project_in_place(f, f->up, f->vp, f->cwork, 0);
 }
 
-/* Commit of (16): p^{n+1} = -(rho h^2/dt) psi, shifted to zero mean in the
-   trapezoidal rule of T_2h. Reads psi (f->cwork), writes p. */
-static void rbc__pressure_from_psi(rbc_fluid *f, int increment);
-static void rbc__stage_commit_pressure(rbc_fluid *f) { rbc__pressure_from_psi(f, 0); }
-
-/* p = -(rho h^2/dt) psi (increment 0) or p += it (1), at zero mean */
+/* p = -(rho h^2/dt) psi (increment 0) or p += it (1), psi (f->cwork)
+   shifted to zero mean in the trapezoidal rule of T_2h */
 static void rbc__pressure_from_psi(rbc_fluid *f, int increment)
 {
     const double *psi = f->cwork;
@@ -1871,6 +1871,9 @@ static void rbc__pressure_from_psi(rbc_fluid *f, int increment)
     else
         for (k = 0; k < f->ncnode; ++k) f->p[k] = scale * (psi[k] - mean);
 }
+
+/* Commit of (16): p^{n+1} = -(rho h^2/dt) psi at zero mean. Writes p. */
+static void rbc__stage_commit_pressure(rbc_fluid *f) { rbc__pressure_from_psi(f, 0); }
 
 RBC_IB_DEF int rbc_fluid_project(rbc_fluid *f)
 {
@@ -2172,22 +2175,24 @@ static int rbc__diff_factor_fast(rbc_fluid *f)
 }
 
 /* Fill rhs (interior rows j = 1..ny-1) of both components into (ru, rv),
-   addressed as ru[(j-1) + (size_t)i * stride]. */
+   addressed as ru[(j-1) + (size_t)i * stride]. su == NULL: the homogeneous
+   problem (u'' = 0, walls at rest, no body force), as in the solves. */
 static void rbc__diff_rhs(const rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy,
                           double *ru, double *rv,
                           size_t istride, size_t jstride)
 {
-    const int nx = f->nx, ny = f->ny, T = 16; /* tiles keep a strided transpose in L1 */
-    const double alpha = f->cfg.density * f->h * f->h / f->dt_diff, mu = f->cfg.viscosity;
-    const double h2 = f->h * f->h;
-    const double gxb = h2 * f->cfg.body_force_x, gyb = h2 * f->cfg.body_force_y;
+    const int nx = f->nx, ny = f->ny, T = 16, homog = su == NULL; /* tiles keep a strided transpose in L1 */
+    const double alpha = homog ? 0.0 : f->cfg.density * f->h * f->h / f->dt_diff, mu = f->cfg.viscosity;
+    const double h2 = f->h * f->h, on = homog ? 0.0 : 1.0;
+    const double gxb = on * h2 * f->cfg.body_force_x, gyb = on * h2 * f->cfg.body_force_y;
     int i, j, ib, jb;
+    if (homog) su = fx, sv = fy; /* read, times alpha = 0 */
     for (jb = 1; jb < ny; jb += T)
         for (ib = 0; ib < nx; ib += T)
             for (i = ib; i < ib + T && i < nx; ++i)
                 for (j = jb; j < jb + T && j < ny; ++j) {
-                    const double wall = (j == 1 ? mu * f->cfg.wall_speed_bottom : 0.0) +
-                                        (j == ny - 1 ? mu * f->cfg.wall_speed_top : 0.0);
+                    const double wall = on * ((j == 1 ? mu * f->cfg.wall_speed_bottom : 0.0) +
+                                              (j == ny - 1 ? mu * f->cfg.wall_speed_top : 0.0));
                     const size_t k = (size_t)j * nx + i, o = (size_t)(j - 1) * jstride + (size_t)i * istride;
                     ru[o] = alpha * su[k] + h2 * fx[k] + gxb + wall;
                     rv[o] = alpha * sv[k] + h2 * fy[k] + gyb;
@@ -2295,21 +2300,22 @@ RBC__INLINE void rbc__spec_to_block(const double *RBC__RESTRICT z, double *RBC__
 static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy,
                                 double *ou, double *ov)
 {
-    const int nx = f->nx, ny = f->ny, m = ny - 1, JB = RBC__DIFF_BLOCK;
-    const double alpha = f->cfg.density * f->h * f->h / f->dt_diff, mu = f->cfg.viscosity;
-    const double h2 = f->h * f->h, inv = 1.0 / nx;
-    const double gxb = h2 * f->cfg.body_force_x, gyb = h2 * f->cfg.body_force_y;
+    const int nx = f->nx, ny = f->ny, m = ny - 1, JB = RBC__DIFF_BLOCK, homog = su == NULL;
+    const double alpha = homog ? 0.0 : f->cfg.density * f->h * f->h / f->dt_diff, mu = f->cfg.viscosity;
+    const double h2 = f->h * f->h, inv = 1.0 / nx, on = homog ? 0.0 : 1.0;
+    const double gxb = on * h2 * f->cfg.body_force_x, gyb = on * h2 * f->cfg.body_force_y;
     double *z = f->zbuf[0];                               /* spectrum [j][re/im][k]  */
     double *A = f->zbuf[1], *Bs = A + (size_t)2 * JB * nx; /* block and its scratch   */
     int i, j, j0;
+    if (homog) su = fx, sv = fy; /* read, times alpha = 0 */
     for (j0 = 0; j0 < m; j0 += JB) {
         const int jb = m - j0 < JB ? m - j0 : JB;
         double wall[RBC__DIFF_BLOCK];
         const size_t r0 = (size_t)(j0 + 1) * nx; /* first grid row of the block */
         for (j = 0; j < JB; ++j) {
             const int jj = j0 + j + 1;
-            wall[j] = gxb + (jj == 1 ? mu * f->cfg.wall_speed_bottom : 0.0) +
-                      (jj == ny - 1 ? mu * f->cfg.wall_speed_top : 0.0);
+            wall[j] = gxb + on * ((jj == 1 ? mu * f->cfg.wall_speed_bottom : 0.0) +
+                                  (jj == ny - 1 ? mu * f->cfg.wall_speed_top : 0.0));
         }
         if (jb == JB) {
             for (i = 0; i < nx; ++i) {
@@ -2507,6 +2513,18 @@ static void rbc__viscosity_remainder(rbc_fluid *f, const double *su, const doubl
         }
 }
 
+/* (alpha + mu K) (ou, ov) = alpha (su, sv) + h^2 (fx, fy) + the walls' and
+   body force's loads, by the run's solver; su == NULL: the homogeneous
+   problem (alpha u'' = 0, walls at rest, no body force). Interior rows of
+   (ou, ov) written; they may alias (su, sv): every read of the right side
+   precedes the first write. */
+static int rbc__diff_solve(rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy,
+                           double *ou, double *ov)
+{
+    return (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f, su, sv, fx, fy, ou, ov)
+                                             : rbc__diff_solve_ref(f, su, sv, fx, fy, ou, ov);
+}
+
 RBC_IB_DEF int rbc_fluid_set_viscosity_field(rbc_fluid *f, const double *mu_tri)
 {
     const size_t n = f ? 2 * (size_t)f->nx * f->ny : 0;
@@ -2551,9 +2569,7 @@ static int rbc__stage_diffusion(rbc_fluid *f, const double *su, const double *sv
         rbc__viscosity_remainder(f, su, sv);
         fx = f->w[6], fy = f->w[7];
     }
-    rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f, su, sv, fx, fy, f->u, f->v)
-                                           : rbc__diff_solve_ref(f, su, sv, fx, fy, f->u, f->v);
-    if (rc != RBC_SUCCESS) return rc;
+    if ((rc = rbc__diff_solve(f, su, sv, fx, fy, f->u, f->v)) != RBC_SUCCESS) return rc;
     rbc__set_walls(f, f->u, f->v);
     return RBC_SUCCESS;
 }
@@ -2632,22 +2648,10 @@ static rbc__grid rbc__fluid_grid(const rbc_fluid *f)
 static int rbc__fluid_response(void *fluid, const double *gx, const double *gy, double *du, double *dv)
 {
     rbc_fluid *f = (rbc_fluid *)fluid;
-    const rbc_fluid_config keep = f->cfg;
-    double *saved = f->cwork + 2 * (size_t)f->ncnode;
     int rc;
-    memcpy(saved, f->cwork, (size_t)f->ncnode * sizeof(double)); /* the step's psi */
-    f->cfg.wall_speed_bottom = f->cfg.wall_speed_top = 0;
-    f->cfg.body_force_x = f->cfg.body_force_y = 0;
-    memset(du, 0, (size_t)f->nnode * sizeof(double));
-    memset(dv, 0, (size_t)f->nnode * sizeof(double));
-    /* u'' = 0: du as its own (zero) previous velocity; every read of the
-       right side precedes the first write of the solution */
-    rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f, du, dv, gx, gy, du, dv)
-                                           : rbc__diff_solve_ref(f, du, dv, gx, gy, du, dv);
-    if (rc == RBC_SUCCESS) rc = rbc__project_in_place(f, du, dv); /* walls 0 */
-    memcpy(f->cwork, saved, (size_t)f->ncnode * sizeof(double));
-    f->cfg = keep;
-    return rc;
+    if ((rc = rbc__diff_solve(f, NULL, NULL, gx, gy, du, dv)) != RBC_SUCCESS) return rc;
+    /* its own psi: the step's, in cwork, is still to be committed */
+    return rbc__project_in_place(f, du, dv, f->cwork + f->ncnode, 1);
 }
 
 /* the view of the step being made: u', the force density, dt, n + 1 */
@@ -2735,7 +2739,7 @@ static int rbc__lie_step(rbc_fluid *f, rbc__force_hook hook, rbc__force_hook vel
    The pressure reported is p^{n+1/2}; the node forces and energies are
    those at X^{n+1}. Cost: three projections, two viscous solves, two half
    advections, three interpolations and two spreadings per step, about
-   twice the Lie step's (measured in make bench).
+   2.6 times the Lie step's (rbc_bench step 160 1 300 order2).
    The step is transactional as (>>lie): every check (the predictor's and
    the corrector's, CFL of both half advections) is made before the
    commit, and the bodies' force density is rebuilt from zero each step in
@@ -2785,73 +2789,57 @@ typedef struct rbc__order2_hooks {
     void *ctx;
 } rbc__order2_hooks;
 
-/* w = (2 alpha + mu K)^{-1} (2 alpha (ax, ay) + h^2 (lx, ly) + G p) into
-   (wu, wv) with the walls g; with add_p, (lx, ly) first gets G p/h^2 added
-   (using up, vp as scratch); without, it already holds it. */
-static int rbc__order2_viscous(rbc_fluid *f, const double *ax, const double *ay, double *lx, double *ly, double *wu,
-                               double *wv, int add_p)
+/* The step's load over h^2 into o2[0], o2[1]: the bodies' force density
+   (hook, may be NULL, spreads it into view.fx, fy = o2[0], o2[1], zeroed
+   here), the user's (f->fx), and G p^{n-1/2}/h^2 (o2[2], o2[3], computed
+   once per step: interior rows). */
+static int rbc__order2_load(rbc_fluid *f, rbc__force_hook hook, void *ctx, rbc__lie_view *view)
 {
-    const size_t lo = (size_t)f->nx, hi = (size_t)f->ny * f->nx;
-    const double ih2 = 1.0 / (f->h * f->h);
+    const size_t n = (size_t)f->nnode, lo = (size_t)f->nx, hi = (size_t)f->ny * f->nx;
+    double *lx = f->o2[0], *ly = f->o2[1];
+    const double *gx = f->o2[2], *gy = f->o2[3];
     size_t k;
     int rc;
-    if (add_p) {
-        rbc__grad_op(f, f->p, f->up, f->vp, 0); /* G p into (up, vp) as scratch */
-        for (k = lo; k < hi; ++k) lx[k] += f->up[k] * ih2, ly[k] += f->vp[k] * ih2;
-    }
-    rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__diff_solve_fast(f, ax, ay, lx, ly, wu, wv)
-                                           : rbc__diff_solve_ref(f, ax, ay, lx, ly, wu, wv);
-    if (rc != RBC_SUCCESS) return rc;
-    rbc__set_walls(f, wu, wv);
-    return RBC_SUCCESS;
-}
-
-/* the step's force density (bodies' + user's) into (fbx, fby) and a copy
-   into the load (lx, ly); hook (may be NULL) spreads the bodies' part */
-static int rbc__order2_forces(rbc_fluid *f, rbc__force_hook hook, void *ctx, rbc__lie_view *view)
-{
-    const size_t n = (size_t)f->nnode;
-    double *fbx = f->o2[0], *fby = f->o2[1];
-    size_t k;
-    int rc;
-    memset(fbx, 0, n * sizeof(double));
-    memset(fby, 0, n * sizeof(double));
+    memset(lx, 0, n * sizeof(double));
+    memset(ly, 0, n * sizeof(double));
     if (hook && (rc = hook(ctx, view)) != RBC_SUCCESS) return rc;
-    for (k = 0; k < n; ++k) fbx[k] += f->fx[k], fby[k] += f->fy[k];
-    memcpy(f->o2[2], fbx, n * sizeof(double));
-    memcpy(f->o2[3], fby, n * sizeof(double));
+    for (k = 0; k < n; ++k) lx[k] += f->fx[k], ly[k] += f->fy[k];
+    for (k = lo; k < hi; ++k) lx[k] += gx[k], ly[k] += gy[k];
     return RBC_SUCCESS;
 }
 
 static int rbc__order2_step(rbc_fluid *f, const rbc__order2_hooks *hk)
 {
     const size_t lo = (size_t)f->nx, hi = (size_t)f->ny * f->nx;
-    const double dt = f->cfg.dt;
-    double *wu = f->o2[4], *wv = f->o2[5], *ax = f->u, *ay = f->v, *rx, *ry;
+    const double dt = f->cfg.dt, ih2 = 1.0 / (f->h * f->h);
+    double *wu = f->o2[4], *wv = f->o2[5], *lx = f->o2[0], *ly = f->o2[1], *ax = f->u, *ay = f->v, *rx, *ry;
     void *ctx = hk ? hk->ctx : NULL;
     rbc__advection_plan pa, pb;
     rbc__lie_view view = rbc__step_view(f);
     size_t k;
     int rc;
     f->msg[0] = 0;
-    view.fx = f->o2[0], view.fy = f->o2[1];
+    view.fx = lx, view.fy = ly;
     view.up = wu, view.vp = wv, view.dt = 0.5 * dt;
+    rbc__grad_op(f, f->p, f->o2[2], f->o2[3], 0); /* G p^{n-1/2}, both viscous solves */
+    for (k = lo; k < hi; ++k) f->o2[2][k] *= ih2, f->o2[3][k] *= ih2;
     if (hk) { /* (a) the predictor */
-        if ((rc = rbc__order2_forces(f, hk->spread, ctx, &view)) != RBC_SUCCESS) return rc;
-        if ((rc = rbc__order2_viscous(f, f->u, f->v, f->o2[2], f->o2[3], wu, wv, 1)) != RBC_SUCCESS) return rc;
-        if ((rc = rbc__project_in_place(f, wu, wv)) != RBC_SUCCESS) return rc;
+        if ((rc = rbc__order2_load(f, hk->spread, ctx, &view)) != RBC_SUCCESS) return rc;
+        if ((rc = rbc__diff_solve(f, f->u, f->v, lx, ly, wu, wv)) != RBC_SUCCESS) return rc;
+        if ((rc = rbc__project_in_place(f, wu, wv, f->cwork, 0)) != RBC_SUCCESS) return rc;
     }
-    if ((rc = rbc__order2_forces(f, hk ? hk->predict : NULL, ctx, &view)) != RBC_SUCCESS) return rc; /* (b) */
-    if ((rc = rbc__stage_advection_plan(f, f->u, f->v, f->o2[0], f->o2[1], 0.5 * dt, &pa)) != RBC_SUCCESS) return rc;
+    if ((rc = rbc__order2_load(f, hk ? hk->predict : NULL, ctx, &view)) != RBC_SUCCESS) return rc; /* (b) */
+    if ((rc = rbc__stage_advection_plan(f, f->u, f->v, lx, ly, 0.5 * dt, &pa)) != RBC_SUCCESS) return rc;
     if (pa.stats.max_speed > 0.0) rbc__advect_to(f, f->u, f->v, f->u, f->v, 0.5 * dt, pa.Q, &ax, &ay);
-    if ((rc = rbc__order2_viscous(f, ax, ay, f->o2[2], f->o2[3], wu, wv, 1)) != RBC_SUCCESS) return rc; /* (c) */
+    if ((rc = rbc__diff_solve(f, ax, ay, lx, ly, wu, wv)) != RBC_SUCCESS) return rc; /* (c): w */
     if (f->o2_start > 0) { /* start-up: a second backward-Euler half step */
-        if ((rc = rbc__order2_viscous(f, wu, wv, f->o2[2], f->o2[3], f->up, f->vp, 0)) != RBC_SUCCESS) return rc;
+        if ((rc = rbc__diff_solve(f, wu, wv, lx, ly, f->up, f->vp)) != RBC_SUCCESS) return rc;
     } else
         for (k = lo; k < hi; ++k) f->up[k] = 2 * wu[k] - ax[k], f->vp[k] = 2 * wv[k] - ay[k]; /* u~ */
-    if ((rc = rbc__project_in_place(f, wu, wv)) != RBC_SUCCESS) return rc;                        /* (d) */
+    rbc__set_walls(f, f->up, f->vp); /* u~ = g there, for B u~ */
+    if ((rc = rbc__project_in_place(f, wu, wv, f->cwork, 0)) != RBC_SUCCESS) return rc; /* (d) */
     rbc__apply_div(f, f->up, f->vp, f->cwork + f->ncnode); /* B u~, for the rotational term */
-    if ((rc = rbc__project_in_place(f, f->up, f->vp)) != RBC_SUCCESS) return rc;                  /* psi kept */
+    if ((rc = rbc__project_in_place(f, f->up, f->vp, f->cwork, 0)) != RBC_SUCCESS) return rc; /* psi kept */
     if ((rc = rbc__stage_advection_plan(f, f->up, f->vp, NULL, NULL, 0.5 * dt, &pb)) != RBC_SUCCESS) return rc;
     if (hk) { /* (e) */
         view.dt = dt;
@@ -2973,7 +2961,7 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
     if (cfg->scheme == RBC_SCHEME_ORDER2) {
         for (i = 0; i < 6; ++i) RBC__ALLOC(f->o2[i], f->nnode);
     }
-    RBC__ALLOC(f->cwork, 3 * (size_t)f->ncnode);
+    RBC__ALLOC(f->cwork, 2 * (size_t)f->ncnode);
     RBC__ALLOC(f->advect_tb, (size_t)2 * RBC__TB_FIELDS * f->nx);
     RBC__ALLOC(f->proj_cs, (size_t)4 * f->ncx * (f->ncy - 1));
     RBC__ALLOC(f->stencil, (size_t)f->ncy * 25);
@@ -5042,23 +5030,27 @@ static int rbc__sim_ib_hook(void *ctx, const rbc__lie_view *v)
     return RBC_SUCCESS;
 }
 
-/* Order 2 (>>order2), the predictor's force: every body's F(X^n) (computed
-   afresh, so a restart needs no more state) spread at X^n into the step's
-   force density (a work array, zero on entry). A fold fails here. */
+/* Order 2 (>>order2), the predictor's force: every body's F(X^n) spread
+   at X^n into the step's force density (a work array, zero on entry). The
+   last corrector left F(X^n) in fx and the weights at X^n in w (spread
+   set; both are in a checkpoint); a body not yet stepped gets them here,
+   and a fold fails here. */
 static int rbc__sim_spread_hook(void *ctx, const rbc__lie_view *v)
 {
     rbc_sim *s = (rbc_sim *)ctx;
     int bi, i, rc;
     for (bi = 0; bi < s->nbody; ++bi) {
         rbc__body *b = &s->bodies[bi];
+        if (b->spread) continue;
         memcpy(b->xn, b->x, 2 * (size_t)b->n * sizeof(double)); /* xn, yn */
         if ((rc = b->kind->forces(b, bi, v->step, s->msg, sizeof s->msg)) != RBC_SUCCESS) return rc;
     }
     for (bi = 0; bi < s->nbody; ++bi) {
         rbc__body *b = &s->bodies[bi];
+        const double *Fx = b->spread ? b->fx : b->fxn, *Fy = b->spread ? b->fy : b->fyn;
         for (i = 0; i < b->n; ++i) {
             if (!b->spread) rbc__ib_weights(&v->grid, b->x[i], b->y[i], &b->w[i]);
-            rbc__ib_spread(&v->grid, v->fx, v->fy, &b->w[i], b->fxn[i], b->fyn[i]);
+            rbc__ib_spread(&v->grid, v->fx, v->fy, &b->w[i], Fx[i], Fy[i]);
         }
         b->spread = 1;
     }
@@ -5133,31 +5125,27 @@ static int rbc__sim_correct_hook(void *ctx, const rbc__lie_view *v)
    them. The work memory is taken and returned in each step. */
 typedef struct rbc__implicit_ws {
     int n2;                      /* unknowns: 2 x all nodes                  */
-    double *V, *Hh, *cs, *sn, *g, *y, *w, *z, *hv;
+    double *V, *Hh, *cs, *sn, *g, *y; /* GMRES: basis, Hessenberg, rotations  */
+    double *b, *w, *z, *hv;      /* the right side dt S* u', work, dX, H v   */
     double *A, *L, *u, *cc;      /* per body: band, its factor, u, cc        */
     int *pre;                    /* per body: the preconditioner factored   */
-    double *hz, *vz;             /* zig-zag vectors of the largest body      */
     double *gx, *gy, *du, *dv;   /* fluid-sized                              */
 } rbc__implicit_ws;
 
-/* y = H v (per body, natural order x0, y0, x1, ...) */
+/* The unknowns of a body are in the band's order (rbc__relax_pos: node i
+   at 2 pos(i), 2 pos(i) + 1), so H and the preconditioner apply without a
+   permutation; only the spreading and the interpolation index by node. */
+#define RBC__ZZ(n, i) (2 * rbc__relax_pos((n), (i)))
+
+/* y = H v, per body */
 static void rbc__implicit_hv(const rbc_sim *s, const rbc__implicit_ws *ws, const double *v, double *hv)
 {
-    int bi, i, o = 0, ob = 0;
+    int bi, o = 0, ob = 0;
     for (bi = 0; bi < s->nbody; ++bi) {
-        const rbc__body *b = &s->bodies[bi];
-        const int n = b->n;
-        for (i = 0; i < n; ++i) {
-            const int r = 2 * rbc__relax_pos(n, i);
-            ws->vz[r] = v[o + 2 * i], ws->vz[r + 1] = v[o + 2 * i + 1];
-        }
-        rbc__relax_apply(2 * n, ws->A + ob, 0.0, ws->u + o, ws->cc[bi], ws->vz, ws->hz);
-        for (i = 0; i < n; ++i) {
-            const int r = 2 * rbc__relax_pos(n, i);
-            hv[o + 2 * i] = ws->hz[r], hv[o + 2 * i + 1] = ws->hz[r + 1];
-        }
-        o += 2 * n;
-        ob += 2 * n * (RBC__RELAX_KD + 1);
+        const int n2 = 2 * s->bodies[bi].n;
+        rbc__relax_apply(n2, ws->A + ob, 0.0, ws->u + o, ws->cc[bi], v + o, hv + o);
+        o += n2;
+        ob += n2 * (RBC__RELAX_KD + 1);
     }
 }
 
@@ -5171,54 +5159,58 @@ static int rbc__implicit_response(rbc_sim *s, rbc__implicit_ws *ws, const rbc__l
     memset(ws->gy, 0, nn * sizeof(double));
     for (bi = 0; bi < s->nbody; ++bi) {
         const rbc__body *b = &s->bodies[bi];
-        for (i = 0; i < b->n; ++i)
-            rbc__ib_spread(&s->grid, ws->gx, ws->gy, &b->wmid[i], -ws->hv[o + 2 * i], -ws->hv[o + 2 * i + 1]);
+        for (i = 0; i < b->n; ++i) {
+            const int r = o + RBC__ZZ(b->n, i);
+            rbc__ib_spread(&s->grid, ws->gx, ws->gy, &b->wmid[i], -ws->hv[r], -ws->hv[r + 1]);
+        }
         o += 2 * b->n;
     }
     return view->response(view->fluid, ws->gx, ws->gy, ws->du, ws->dv);
+}
+
+/* out = scale S* (du, dv) + add (add may be NULL), per node */
+static void rbc__implicit_interp(const rbc_sim *s, const double *du, const double *dv, double scale,
+                                 const double *add, double *out)
+{
+    int bi, i, o = 0;
+    for (bi = 0; bi < s->nbody; ++bi) {
+        const rbc__body *b = &s->bodies[bi];
+        for (i = 0; i < b->n; ++i) {
+            const int r = o + RBC__ZZ(b->n, i);
+            double U, V;
+            rbc__ib_interp(&s->grid, du, dv, &b->wmid[i], &U, &V);
+            out[r] = (add ? add[r] : 0.0) + scale * U;
+            out[r + 1] = (add ? add[r + 1] : 0.0) + scale * V;
+        }
+        o += 2 * b->n;
+    }
 }
 
 /* out = A v = v + dt S* R S H v */
 static int rbc__implicit_apply(rbc_sim *s, rbc__implicit_ws *ws, const rbc__lie_view *view, const double *v,
                                double *out)
 {
-    int bi, i, o = 0, rc;
-    if ((rc = rbc__implicit_response(s, ws, view, v)) != RBC_SUCCESS) return rc;
-    for (bi = 0; bi < s->nbody; ++bi) {
-        const rbc__body *b = &s->bodies[bi];
-        for (i = 0; i < b->n; ++i) {
-            double U, V;
-            rbc__ib_interp(&s->grid, ws->du, ws->dv, &b->wmid[i], &U, &V);
-            out[o + 2 * i] = v[o + 2 * i] - view->dt * U;
-            out[o + 2 * i + 1] = v[o + 2 * i + 1] - view->dt * V;
-        }
-        o += 2 * b->n;
-    }
-    return RBC_SUCCESS;
+    const int rc = rbc__implicit_response(s, ws, view, v);
+    if (rc == RBC_SUCCESS) rbc__implicit_interp(s, ws->du, ws->dv, -view->dt, v, out);
+    return rc;
 }
 
-/* z = (I + dt m0 A)^{-1} r per body (the identity where A + I/(dt m0) did
-   not factor: an indefinite A, far from any rest shape) */
+/* z = (I + dt m0 A)^{-1} r = (A + I/(dt m0))^{-1} r/(dt m0) per body (the
+   identity where A + I/(dt m0) did not factor: an indefinite A, far from
+   any rest shape) */
 static void rbc__implicit_precondition(const rbc_sim *s, const rbc__implicit_ws *ws, double sdt, const double *r,
                                        double *z)
 {
-    int bi, i, o = 0, ob = 0;
+    int bi, k, o = 0, ob = 0;
     for (bi = 0; bi < s->nbody; ++bi) {
-        const int n = s->bodies[bi].n;
+        const int n2 = 2 * s->bodies[bi].n;
         if (ws->pre[bi]) {
-            for (i = 0; i < n; ++i) {
-                const int q = 2 * rbc__relax_pos(n, i);
-                ws->vz[q] = r[o + 2 * i] / sdt, ws->vz[q + 1] = r[o + 2 * i + 1] / sdt;
-            }
-            rbc__relax_ldl_solve(2 * n, ws->L + ob, ws->vz, ws->hz);
-            for (i = 0; i < n; ++i) {
-                const int q = 2 * rbc__relax_pos(n, i);
-                z[o + 2 * i] = ws->hz[q], z[o + 2 * i + 1] = ws->hz[q + 1];
-            }
+            rbc__relax_ldl_solve(n2, ws->L + ob, r + o, z + o);
+            for (k = 0; k < n2; ++k) z[o + k] /= sdt;
         } else
-            memcpy(z + o, r + o, 2 * (size_t)n * sizeof(double));
-        o += 2 * n;
-        ob += 2 * n * (RBC__RELAX_KD + 1);
+            memcpy(z + o, r + o, (size_t)n2 * sizeof(double));
+        o += n2;
+        ob += n2 * (RBC__RELAX_KD + 1);
     }
 }
 
@@ -5293,15 +5285,12 @@ static double *rbc__implicit_ws_init(rbc_sim *s, rbc__implicit_ws *ws)
 {
     const int m = s->cfg.implicit_max_iterations, kd1 = RBC__RELAX_KD + 1;
     const size_t nn = (size_t)(s->grid.ny + 1) * s->grid.nx;
-    size_t n2 = 0, nmax = 0, total, o = 0;
+    size_t n2 = 0, total, o = 0;
     double *mem;
     int bi;
-    for (bi = 0; bi < s->nbody; ++bi) {
-        n2 += 2 * (size_t)s->bodies[bi].n;
-        if (2 * (size_t)s->bodies[bi].n > nmax) nmax = 2 * (size_t)s->bodies[bi].n;
-    }
-    total = (size_t)(m + 1) * n2 + (size_t)(m + 1) * m + 3 * (size_t)(m + 1) + (size_t)m + 3 * n2 +
-            2 * kd1 * n2 + n2 + (size_t)s->nbody + 2 * nmax + 4 * nn + (size_t)s->nbody;
+    for (bi = 0; bi < s->nbody; ++bi) n2 += 2 * (size_t)s->bodies[bi].n;
+    total = (size_t)(m + 1) * n2 + (size_t)(m + 1) * m + 3 * (size_t)(m + 1) + (size_t)m + 4 * n2 +
+            2 * kd1 * n2 + n2 + (size_t)s->nbody + 4 * nn + (size_t)s->nbody;
     mem = rbc__alloc_doubles(&s->mem, total);
     if (!mem) return NULL;
     ws->n2 = (int)n2;
@@ -5312,6 +5301,7 @@ static double *rbc__implicit_ws_init(rbc_sim *s, rbc__implicit_ws *ws)
     RBC__TAKE(ws->sn, (size_t)m + 1);
     RBC__TAKE(ws->g, (size_t)m + 1);
     RBC__TAKE(ws->y, (size_t)m);
+    RBC__TAKE(ws->b, n2);
     RBC__TAKE(ws->w, n2);
     RBC__TAKE(ws->z, n2);
     RBC__TAKE(ws->hv, n2);
@@ -5319,8 +5309,6 @@ static double *rbc__implicit_ws_init(rbc_sim *s, rbc__implicit_ws *ws)
     RBC__TAKE(ws->L, kd1 * n2);
     RBC__TAKE(ws->u, n2);
     RBC__TAKE(ws->cc, (size_t)s->nbody);
-    RBC__TAKE(ws->vz, nmax);
-    RBC__TAKE(ws->hz, nmax);
     RBC__TAKE(ws->gx, nn);
     RBC__TAKE(ws->gy, nn);
     RBC__TAKE(ws->du, nn);
@@ -5338,7 +5326,7 @@ static int rbc__sim_implicit_hook(void *ctx, const rbc__lie_view *view)
     const double sdt = view->dt * s->mobility;
     const size_t nn = (size_t)(s->grid.ny + 1) * s->grid.nx;
     rbc__implicit_ws ws;
-    double *mem, *b;
+    double *mem;
     int bi, i, o = 0, ob = 0, rc = RBC_SUCCESS, neg;
     size_t k;
     if (s->nbody == 0) return RBC_SUCCESS;
@@ -5346,16 +5334,10 @@ static int rbc__sim_implicit_hook(void *ctx, const rbc__lie_view *view)
         rbc__format(s->msg, sizeof s->msg, "step %ld: out of memory for the semi-implicit coupling", view->step);
         return RBC_ERROR_OUT_OF_MEMORY;
     }
-    b = ws.w; /* the right side dt S* u', then reused */
     for (bi = 0; bi < s->nbody && rc == RBC_SUCCESS; ++bi) {
         rbc__body *bd = &s->bodies[bi];
         const int n2b = 2 * bd->n;
-        for (i = 0; i < bd->n; ++i) {
-            double U, V;
-            rbc__ib_weights(&s->grid, bd->x[i], bd->y[i], &bd->wmid[i]);
-            rbc__ib_interp(&s->grid, view->up, view->vp, &bd->wmid[i], &U, &V);
-            b[o + 2 * i] = view->dt * U, b[o + 2 * i + 1] = view->dt * V;
-        }
+        for (i = 0; i < bd->n; ++i) rbc__ib_weights(&s->grid, bd->x[i], bd->y[i], &bd->wmid[i]);
         if ((rc = bd->kind->stiffness(bd, ws.A + ob, ws.u + o, &ws.cc[bi])) != RBC_SUCCESS)
             rbc__format(s->msg, sizeof s->msg, "step %ld: cell %d folded (its stiffness is not defined)", view->step, bi);
         else
@@ -5364,14 +5346,8 @@ static int rbc__sim_implicit_hook(void *ctx, const rbc__lie_view *view)
         ob += n2b * (RBC__RELAX_KD + 1);
     }
     if (rc == RBC_SUCCESS) {
-        /* the right side must survive the solve, which reuses ws.w */
-        double *rhs = rbc__alloc_doubles(&s->mem, (size_t)ws.n2);
-        if (!rhs) rc = RBC_ERROR_OUT_OF_MEMORY;
-        else {
-            memcpy(rhs, b, (size_t)ws.n2 * sizeof(double));
-            rc = rbc__implicit_gmres(s, &ws, view, rhs, sdt, &s->implicit_its);
-            rbc__free(&s->mem, rhs);
-        }
+        rbc__implicit_interp(s, view->up, view->vp, view->dt, NULL, ws.b); /* dt S* u' */
+        rc = rbc__implicit_gmres(s, &ws, view, ws.b, sdt, &s->implicit_its);
     }
     if (rc == RBC_SUCCESS && (rc = rbc__implicit_response(s, &ws, view, ws.z)) == RBC_SUCCESS)
         for (k = 0; k < nn; ++k) view->up_w[k] += ws.du[k], view->vp_w[k] += ws.dv[k];
@@ -5392,8 +5368,7 @@ static int rbc__sim_mobility(rbc_sim *s)
         rbc__format(s->msg, sizeof s->msg, "out of memory for the semi-implicit coupling");
         return RBC_ERROR_OUT_OF_MEMORY;
     }
-    memset(a, 0, 2 * nn * sizeof(double));
-    rbc__ib_weights(&s->grid, X, Y, &w);
+    rbc__ib_weights(&s->grid, X, Y, &w); /* a is zeroed by the allocation */
     rbc__ib_spread(&s->grid, a, a + nn, &w, 1.0, 0.0);
     rc = rbc__fluid_response(s->fluid, a, a + nn, a + 2 * nn, a + 3 * nn);
     if (rc == RBC_SUCCESS) rbc__ib_interp(&s->grid, a + 2 * nn, a + 3 * nn, &w, &U, &V);
