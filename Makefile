@@ -14,8 +14,10 @@ WARN    := -Wall -Wextra -pedantic
 LAPACK_LIBS ?= -llapack -lblas
 LIBS    := $(LAPACK_LIBS) -lz -lm
 B       := build
-# the benchmark is built for this machine: vectorized for its CPU
+# the benchmark is built for this machine: vectorized for its CPU; the
+# runner and the benchmark take threads= (OpenMP, >>parallel in rbc_ib.h)
 BENCH_CFLAGS ?= -O3 -march=native
+OMP_FLAGS ?= -fopenmp -DRBC_IB_OPENMP
 
 .PHONY: test-sweep test-slurm all rheology mutate mutate-ci test test-ellipse test-begin test-tsan test-bad-input test-api-list test-links test-reference test-openblas test-io test-run-keys test-asan fuzz fuzz-replay validate paper demo bench deps compile-check cc-lines clean
 
@@ -42,10 +44,10 @@ $(B)/fluid_channel: examples/fluid_channel.c rbc_ib.h | deps $(B)
 	$(CC) $(CFLAGS) $(WARN) -I. -o $@ $< $(LIBS)
 
 $(B)/rbc_run: tools/rbc_run.c tools/rbc_run_keys.h tools/memcount.h rbc_ib.h | deps $(B)
-	$(CC) -std=c99 $(BENCH_CFLAGS) $(WARN) -o $@ $< $(LIBS)
+	$(CC) -std=c99 $(BENCH_CFLAGS) $(OMP_FLAGS) $(WARN) -o $@ $< $(LIBS)
 
 $(B)/rbc_bench: tools/rbc_bench.c tools/memcount.h rbc_ib.h | deps $(B)
-	$(CC) -std=c99 $(BENCH_CFLAGS) $(WARN) -o $@ $< $(LIBS)
+	$(CC) -std=c99 $(BENCH_CFLAGS) $(OMP_FLAGS) $(WARN) -o $@ $< $(LIBS)
 
 # The header as C99 and as C++ under gcc and clang, warnings are errors.
 COMPILERS_C   := $(shell command -v gcc 2>/dev/null) $(shell command -v clang 2>/dev/null)
@@ -69,6 +71,12 @@ compile-check: | deps $(B)
 	@for c in $(COMPILERS_CXX); do \
 	  $$c -x c++ $(WARN) -Werror -O2 -o $(B)/cc_2tu_cxx tests/two_tu_a.c tests/two_tu_b.c $(LIBS) && $(B)/cc_2tu_cxx >/dev/null \
 	    && echo "compile-check: ok   $$(basename $$c) two translation units (C++)" || { echo "compile-check: FAIL $$c two TUs (C++)"; exit 1; }; \
+	done
+	@for c in $(shell command -v gcc 2>/dev/null) $(shell command -v g++ 2>/dev/null); do \
+	  case $$c in *++) x="-x c++";; *) x=-std=c99;; esac; \
+	  $$c $$x $(WARN) -Werror -O2 $(OMP_FLAGS) -o $(B)/cc_omp tests/compile_check.c $(LIBS) && $(B)/cc_omp >/dev/null \
+	    && echo "compile-check: ok   $$(basename $$c) $$x with OpenMP (RBC_IB_OPENMP)" \
+	    || { echo "compile-check: FAIL $$c with OpenMP"; exit 1; }; \
 	done
 	@for c in $(COMPILERS_C) $(COMPILERS_CXX); do \
 	  case $$c in *++) x="-x c++";; *) x=-std=c99;; esac; \
@@ -181,8 +189,9 @@ test-asan: | deps $(B)
 # same time must share no state (a data race is a failure)
 test-tsan: | deps $(B)
 	@$(CC) -std=c99 -O1 -g -fsanitize=thread $(WARN) -o $(B)/run_tests_tsan tests/run_tests.c $(LIBS) -lpthread
-	@TSAN_OPTIONS="halt_on_error=1 exitcode=66" $(B)/run_tests_tsan threads > $(B)/tsan.log 2>&1; rc=$$?; \
-	  echo "tsan: $$(tail -n 1 $(B)/tsan.log) (the thread test; log in $(B)/tsan.log)"; \
+	@{ TSAN_OPTIONS="halt_on_error=1 exitcode=66" $(B)/run_tests_tsan threads && \
+	   TSAN_OPTIONS="halt_on_error=1 exitcode=66" $(B)/run_tests_tsan parallel; } > $(B)/tsan.log 2>&1; rc=$$?; \
+	  echo "tsan: $$(grep -c '^  ok' $(B)/tsan.log) passed (two simulations on two threads; one step on 2-5 threads; log in $(B)/tsan.log)"; \
 	  [ $$rc -eq 0 ] && ! grep -q "WARNING: ThreadSanitizer" $(B)/tsan.log || { grep -A12 "WARNING: ThreadSanitizer" $(B)/tsan.log | head -30; exit 1; }
 
 # the committed fuzz corpus, each input run once under ASan/UBSan with a

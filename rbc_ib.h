@@ -23,7 +23,8 @@
    table of functions per kind of immersed body; >>membrane_body is the
    first kind, >>rigid the second), >>contact, >>implicit (the semi-implicit coupling of stiff
    membranes), >>sim (the coupled step); >>checkpoint; >>output (the
-   writers, which read the simulation through the public API only).
+   writers, which read the simulation through the public API only);
+   >>parallel (threads the host controls, results independent of them).
 
    Building
    --------
@@ -95,6 +96,10 @@
        rbc_fluid_config_get(fl)             the config, with the current wall
                                             speeds and body force
        rbc_fluid_message(fl)                what went wrong in the last call
+       rbc_fluid_set_parallel(fl, threads, parallel_for, user)   threads
+                                            for the next steps (>>parallel)
+       rbc_parallel_for_openmp              the library's OpenMP parallel
+                                            for (with RBC_IB_OPENMP)
        rbc_fluid_velocity_at(fl, x, y, &u, &v), rbc_fluid_pressure_at(fl, x, y)
                                             the P1 fields between the nodes
      set-up helpers (formulas and sign conventions at their declarations)
@@ -329,6 +334,12 @@ typedef enum rbc_viscous {
                              pcg_tol (>>pcg)                                 */
 } rbc_viscous;
 
+/* A parallel for, the host's (its own thread pool) or the library's
+   (>>parallel): call task(arg, i) exactly once for every i in [0, n), in
+   any order, on any threads, and return when all have returned. */
+typedef void (*rbc_task_fn)(void *arg, int i);
+typedef void (*rbc_parallel_for_fn)(void *user, int n, rbc_task_fn task, void *arg);
+
 /* Fluid configuration. Get the defaults from rbc_fluid_config_init(); zero is
    a legal value for several fields, so there is no "zero means default". */
 typedef struct rbc_fluid_config {
@@ -352,6 +363,14 @@ typedef struct rbc_fluid_config {
     int flux_control;         /* 1: hold the flux at cfg.flux, body_force_x
                                  adjusted every step (>>flux; Lie scheme)  (0) */
     double flux;              /* the flux it holds, m^2/s per unit depth    */
+    /* threads (>>parallel): every parallel stage of the step is split into
+       `threads` tasks that parallel_for runs; the results are bit-identical
+       for any value, so a run may change it (rbc_fluid_set_parallel) */
+    int threads;              /* tasks per parallel stage, [1, 256]    (1) */
+    rbc_parallel_for_fn parallel_for; /* runs them (NULL: rbc_parallel_for_openmp
+                                 when built with RBC_IB_OPENMP and OpenMP,
+                                 otherwise one after another)    (NULL) */
+    void *parallel_user;      /* parallel_for's first argument     (NULL) */
 } rbc_fluid_config;
 
 /* Statistics of the last step (Basilisk style: solvers report, not print). */
@@ -414,6 +433,17 @@ RBC_IB_DEF long rbc_fluid_steps(const rbc_fluid *fluid);
 RBC_IB_DEF rbc_fluid_stats rbc_fluid_stats_get(const rbc_fluid *fluid);
 RBC_IB_DEF rbc_fluid_config rbc_fluid_config_get(const rbc_fluid *fluid); /* incl. the current wall speeds and force */
 RBC_IB_DEF const char *rbc_fluid_message(const rbc_fluid *fluid);
+/* Threads for the steps from now on (>>parallel): threads in [1, 256] tasks
+   per parallel stage, run by parallel_for (NULL: the library's default, as
+   in rbc_fluid_config). A loaded simulation keeps no threads: set them here
+   (rbc_sim_fluid). The results do not depend on either. */
+RBC_IB_DEF int rbc_fluid_set_parallel(rbc_fluid *fluid, int threads, rbc_parallel_for_fn parallel_for, void *user);
+/* The library's OpenMP parallel for (an omp parallel for over i, n threads),
+   defined when the implementation is compiled with RBC_IB_OPENMP (and the
+   compiler's OpenMP flag, -fopenmp; without it the tasks run in order). */
+#ifdef RBC_IB_OPENMP
+RBC_IB_DEF void rbc_parallel_for_openmp(void *user, int n, rbc_task_fn task, void *arg);
+#endif
 /* The P1 fields at a point (x periodic, y clamped to [0, H]): the velocity
    of the fine mesh and the pressure of the coarse mesh T_2h, as the finite
    element method defines them between the nodes. */
@@ -1449,10 +1479,11 @@ static double *rbc__fft_run_pp(const rbc__fft *f, double *x, double *y, int m, i
    tridiagonal sweep, over all Fourier modes at once, is in >>diffusion.) */
 /* U^H U x = b for nk Hermitian pentadiagonal systems at once (zpbtrf 'U',
    kd = 2; U(J,J) real > 0). Factors laid out [J][k]: u1 = U(J-1,J),
-   u2 = U(J-2,J) (re, im), invd = 1/U(J,J); x and b as [J][re/im][k]:
+   u2 = U(J-2,J) (re, im), invd = 1/U(J,J); x and b as [J][re/im][k], rows
+   2 nk (x) and nk (factors) apart, the kn modes from the pointers on:
        y_J = (b_J - conj(u1_J) y_{J-1} - conj(u2_J) y_{J-2}) / U_JJ
        x_J = (y_J - u1_{J+1} x_{J+1} - u2_{J+2} x_{J+2}) / U_JJ            */
-static void rbc__chol5_sweep_modes(int n, int nk, double *RBC__RESTRICT x, const double *RBC__RESTRICT u1r,
+static void rbc__chol5_sweep_modes(int n, int nk, int kn, double *RBC__RESTRICT x, const double *RBC__RESTRICT u1r,
                                    const double *RBC__RESTRICT u1i, const double *RBC__RESTRICT u2r,
                                    const double *RBC__RESTRICT u2i, const double *RBC__RESTRICT invd)
 {
@@ -1466,7 +1497,7 @@ static void rbc__chol5_sweep_modes(int n, int nk, double *RBC__RESTRICT x, const
             const double *ar = u1r + (size_t)nk * J, *ai = u1i + (size_t)nk * J;
             const double *br = u2r + (size_t)nk * J, *bi = u2i + (size_t)nk * J;
             RBC__IVDEP
-            for (k = 0; k < nk; ++k) {
+            for (k = 0; k < kn; ++k) {
                 const double yr = xr[k] - (ar[k] * pr[k] + ai[k] * pi[k]) - (br[k] * qr[k] + bi[k] * qi[k]);
                 const double yi = xi[k] - (ar[k] * pi[k] - ai[k] * pr[k]) - (br[k] * qi[k] - bi[k] * qr[k]);
                 xr[k] = yr * id[k];
@@ -1475,14 +1506,14 @@ static void rbc__chol5_sweep_modes(int n, int nk, double *RBC__RESTRICT x, const
         } else if (J == 1) {
             const double *pr = xr - row, *pi = xi - row;
             const double *ar = u1r + (size_t)nk * J, *ai = u1i + (size_t)nk * J;
-            for (k = 0; k < nk; ++k) {
+            for (k = 0; k < kn; ++k) {
                 const double yr = xr[k] - (ar[k] * pr[k] + ai[k] * pi[k]);
                 const double yi = xi[k] - (ar[k] * pi[k] - ai[k] * pr[k]);
                 xr[k] = yr * id[k];
                 xi[k] = yi * id[k];
             }
         } else {
-            for (k = 0; k < nk; ++k) {
+            for (k = 0; k < kn; ++k) {
                 xr[k] *= id[k];
                 xi[k] *= id[k];
             }
@@ -1496,7 +1527,7 @@ static void rbc__chol5_sweep_modes(int n, int nk, double *RBC__RESTRICT x, const
             const double *ar = u1r + (size_t)nk * (J + 1), *ai = u1i + (size_t)nk * (J + 1);
             const double *br = u2r + (size_t)nk * (J + 2), *bi = u2i + (size_t)nk * (J + 2);
             RBC__IVDEP
-            for (k = 0; k < nk; ++k) {
+            for (k = 0; k < kn; ++k) {
                 const double yr = xr[k] - (ar[k] * pr[k] - ai[k] * pi[k]) - (br[k] * qr[k] - bi[k] * qi[k]);
                 const double yi = xi[k] - (ar[k] * pi[k] + ai[k] * pr[k]) - (br[k] * qi[k] + bi[k] * qr[k]);
                 xr[k] = yr * id[k];
@@ -1505,14 +1536,14 @@ static void rbc__chol5_sweep_modes(int n, int nk, double *RBC__RESTRICT x, const
         } else if (J + 1 < n) {
             const double *pr = xr + row, *pi = xi + row;
             const double *ar = u1r + (size_t)nk * (J + 1), *ai = u1i + (size_t)nk * (J + 1);
-            for (k = 0; k < nk; ++k) {
+            for (k = 0; k < kn; ++k) {
                 const double yr = xr[k] - (ar[k] * pr[k] - ai[k] * pi[k]);
                 const double yi = xi[k] - (ar[k] * pi[k] + ai[k] * pr[k]);
                 xr[k] = yr * id[k];
                 xi[k] = yi * id[k];
             }
         } else {
-            for (k = 0; k < nk; ++k) {
+            for (k = 0; k < kn; ++k) {
                 xr[k] *= id[k];
                 xi[k] *= id[k];
             }
@@ -1554,7 +1585,6 @@ struct rbc_fluid {
     double *stress_rows; /* two rows of triangle stresses, four wall rows (>>viscosity) */
     double *flux_r;      /* flux control: the step's response to a unit body force (>>flux) */
     double flux_qr;      /* ... and its flux                                             */
-    double *advect_tb;  /* advection corner contributions, 2 rows x 8 x nx      */
     double *proj_cs;    /* divergence corner sums, 4 x coarse squares           */
     double *cwork;      /* coarse work: 2 * ncnode (psi; B u~ or a response's psi) */
     double *zbuf[2];    /* FFT buffers: max(2 nx (ny-1), 2 ncx ncy) doubles     */
@@ -1571,6 +1601,9 @@ struct rbc_fluid {
     /* reference solver */
     double *ref_proj_ab, *ref_diff_ab, *ref_rhs;
     int ref_proj_kd, ref_diff_kd;
+    /* threads (>>parallel) */
+    int ntask;          /* cfg.threads                                          */
+    double *task_work;  /* ntask x RBC__TASK_WORK(nx) doubles, one slice a task */
     char msg[512];
 };
 
@@ -1581,6 +1614,74 @@ static int rbc__fail(rbc_fluid *f, int code, const char *fmt, ...)
     rbc__vformat(f->msg, sizeof f->msg, fmt, ap);
     va_end(ap);
     return code;
+}
+
+/* >>parallel ---------------------------------------------------------------
+   Threads the host controls. A parallel stage cuts its work into a fixed
+   set of blocks (rows of the grid, groups of Fourier modes) that depends on
+   the grid alone, never on the number of threads, and every block is
+   computed by the same code with the same operations in the same order;
+   the tasks only decide which blocks run where. So the results are
+   bit-identical for any number of threads (tests/test_parallel.c), and a
+   reduction (the CFL maximum) combines exact operations only. Task t of T
+   takes the blocks [t nb/T, (t+1) nb/T) and the work slice t. The host's
+   parallel_for runs the tasks (its own pool: cfg.parallel_for), or the
+   library's OpenMP one (RBC_IB_OPENMP), or, without either, the calling
+   thread runs them in order. The library keeps no thread of its own. */
+#define RBC__DIFF_BLOCK 16 /* rows per diffusion FFT block (>>diffusion) */
+#define RBC__MODE_BLOCK 16 /* Fourier modes per group of the sweeps (>>diffusion, >>projection) */
+#define RBC__TASK_WORK(nx) ((size_t)4 * RBC__DIFF_BLOCK * (size_t)(nx))
+#define RBC__MAX_THREADS 256
+
+typedef void (*rbc__block_fn)(void *ctx, int b0, int b1, double *work);
+typedef struct rbc__par {
+    rbc__block_fn fn;
+    void *ctx;
+    int nblocks, ntask;
+    double *work;
+    size_t wlen;
+} rbc__par;
+
+static void rbc__par_task(void *arg, int t)
+{
+    const rbc__par *p = (const rbc__par *)arg;
+    const int b0 = (int)((long long)p->nblocks * t / p->ntask), b1 = (int)((long long)p->nblocks * (t + 1) / p->ntask);
+    if (b0 < b1) p->fn(p->ctx, b0, b1, p->work + p->wlen * (size_t)t);
+}
+
+#ifdef RBC_IB_OPENMP
+RBC_IB_DEF void rbc_parallel_for_openmp(void *user, int n, rbc_task_fn task, void *arg)
+{
+    int i;
+    (void)user;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(n)
+#endif
+    for (i = 0; i < n; ++i) task(arg, i);
+}
+#endif
+
+/* fn over the blocks [0, nblocks), split into the fluid's tasks */
+static void rbc__parallel(const rbc_fluid *f, int nblocks, rbc__block_fn fn, void *ctx)
+{
+    rbc__par p;
+    int t;
+    p.fn = fn, p.ctx = ctx, p.nblocks = nblocks, p.work = f->task_work, p.wlen = RBC__TASK_WORK(f->nx);
+    p.ntask = f->ntask < nblocks ? f->ntask : nblocks;
+    if (p.ntask <= 1) {
+        if (nblocks > 0) fn(ctx, 0, nblocks, f->task_work);
+        return;
+    }
+    if (f->cfg.parallel_for) {
+        f->cfg.parallel_for(f->cfg.parallel_user, p.ntask, rbc__par_task, &p);
+        return;
+    }
+#ifdef RBC_IB_OPENMP
+    rbc_parallel_for_openmp(NULL, p.ntask, rbc__par_task, &p);
+#else
+    for (t = 0; t < p.ntask; ++t) rbc__par_task(&p, t);
+#endif
+    (void)t;
 }
 
 RBC_IB_DEF rbc_fluid_config rbc_fluid_config_init(void)
@@ -1605,6 +1706,7 @@ RBC_IB_DEF rbc_fluid_config rbc_fluid_config_init(void)
     c.viscous_solver = RBC_VISCOUS_FAST;
     c.pcg_tol = 1e-10;
     c.pcg_max_iterations = 500;
+    c.threads = 1;
     return c;
 }
 
@@ -1665,6 +1767,8 @@ static int rbc__check_config(const rbc_fluid_config *c, char *msg, size_t n)
                  c->cfl_max);
     RBC__REQUIRE(c->max_substeps >= 1, "rbc_fluid_config.max_substeps = %d: must be >= 1",
                  c->max_substeps);
+    RBC__REQUIRE(c->threads >= 1 && c->threads <= RBC__MAX_THREADS,
+                 "rbc_fluid_config.threads = %d: must be in [1, %d]", c->threads, RBC__MAX_THREADS);
     return RBC_SUCCESS;
 }
 
@@ -1717,24 +1821,43 @@ RBC__INLINE void rbc__div_square(const rbc_fluid *f, const double *RBC__RESTRICT
     cs[3 * ncs + sq] = sD;
 }
 
-static void rbc__apply_div(const rbc_fluid *f, const double *u, const double *v, double *d)
+/* Two parallel stages (>>parallel): the squares' corner sums by rows of
+   squares, then the nodes' gathers by rows of coarse nodes. */
+typedef struct rbc__div_job {
+    const rbc_fluid *f;
+    const double *u, *v;
+    double *d;
+} rbc__div_job;
+
+static void rbc__div_square_rows(void *ctx, int J0, int J1, double *work)
 {
-    const int ncx = f->ncx, ncy = f->ncy;
-    const size_t ncs = (size_t)ncx * (ncy - 1); /* coarse squares */
-    double *RBC__RESTRICT cs = f->proj_cs;
+    const rbc__div_job *q = (const rbc__div_job *)ctx;
+    const int ncx = q->f->ncx;
+    const size_t ncs = (size_t)ncx * (q->f->ncy - 1); /* coarse squares */
     int I, J;
-    for (J = 0; J < ncy - 1; ++J) {
+    (void)work;
+    for (J = J0; J < J1; ++J) {
         RBC__IVDEP
-        for (I = 0; I < ncx - 1; ++I) rbc__div_square(f, u, v, cs, ncs, (size_t)J * ncx + I, I, J, 0);
-        rbc__div_square(f, u, v, cs, ncs, (size_t)J * ncx + ncx - 1, ncx - 1, J, 1);
+        for (I = 0; I < ncx - 1; ++I) rbc__div_square(q->f, q->u, q->v, q->f->proj_cs, ncs, (size_t)J * ncx + I, I, J, 0);
+        rbc__div_square(q->f, q->u, q->v, q->f->proj_cs, ncs, (size_t)J * ncx + ncx - 1, ncx - 1, J, 1);
     }
-    for (J = 0; J < ncy; ++J) {
+}
+
+static void rbc__div_gather_rows(void *ctx, int J0, int J1, double *work)
+{
+    const rbc__div_job *q = (const rbc__div_job *)ctx;
+    const int ncx = q->f->ncx, ncy = q->f->ncy;
+    const size_t ncs = (size_t)ncx * (ncy - 1);
+    const double *cs = q->f->proj_cs;
+    int I, J;
+    (void)work;
+    for (J = J0; J < J1; ++J) {
         /* squares (I, J) [corner A], (I-1, J) [B], (I, J-1) [C], (I-1, J-1) [D] */
         const int top = J < ncy - 1, bot = J > 0;
         const size_t Jt = top ? (size_t)J : 0, Jb = bot ? (size_t)J - 1 : 0; /* rows that exist */
         const double *A = cs + Jt * ncx, *B = cs + ncs + Jt * ncx;
         const double *C = cs + 2 * ncs + Jb * ncx, *D = cs + 3 * ncs + Jb * ncx;
-        double *dr = d + (size_t)J * ncx;
+        double *dr = q->d + (size_t)J * ncx;
         if (top && bot) {
             dr[0] = A[0] + B[ncx - 1] + C[0] + D[ncx - 1];
             RBC__IVDEP
@@ -1747,6 +1870,14 @@ static void rbc__apply_div(const rbc_fluid *f, const double *u, const double *v,
             for (I = 1; I < ncx; ++I) dr[I] = C[I] + D[I - 1];
         }
     }
+}
+
+static void rbc__apply_div(const rbc_fluid *f, const double *u, const double *v, double *d)
+{
+    rbc__div_job q;
+    q.f = f, q.u = u, q.v = v, q.d = d;
+    rbc__parallel(f, f->ncy - 1, rbc__div_square_rows, &q);
+    rbc__parallel(f, f->ncy, rbc__div_gather_rows, &q);
 }
 
 /* (gx, gy) = B^T p at the interior fine nodes (wall rows set to 0): the exact
@@ -1769,25 +1900,44 @@ RBC__INLINE void rbc__grad_square(double *RBC__RESTRICT qL, double *RBC__RESTRIC
 
 /* subtract = 0: (gx, gy) = B0^T p; subtract = 1: (gx, gy) -= B0^T p at the
    interior nodes (the projection's update, without a gradient array) */
-static void rbc__grad_op(const rbc_fluid *f, const double *p, double *gx, double *gy, int subtract)
+typedef struct rbc__grad_job {
+    const rbc_fluid *f;
+    const double *p;
+    double *gx, *gy;
+    int subtract;
+} rbc__grad_job;
+
+static void rbc__grad_square_rows(void *ctx, int J0, int J1, double *work)
 {
-    const int nx = f->nx, ny = f->ny, ncx = f->ncx, ncj = f->ncy - 1;
-    const double half_h = 0.5 * f->h;
-    double *RBC__RESTRICT qL = f->w[6], *RBC__RESTRICT qU = f->w[7];
-    int I, J, i, j;
-    for (J = 0; J < ncj; ++J) {
-        const double *RBC__RESTRICT p0 = p + (size_t)J * ncx, *RBC__RESTRICT p1 = p0 + ncx;
+    const rbc__grad_job *q = (const rbc__grad_job *)ctx;
+    const int nx = q->f->nx, ncx = q->f->ncx;
+    const double half_h = 0.5 * q->f->h;
+    double *RBC__RESTRICT qL = q->f->w[6], *RBC__RESTRICT qU = q->f->w[7];
+    int I, J;
+    (void)work;
+    for (J = J0; J < J1; ++J) {
+        const double *RBC__RESTRICT p0 = q->p + (size_t)J * ncx, *RBC__RESTRICT p1 = p0 + ncx;
         RBC__IVDEP
         for (I = 0; I < ncx; ++I) {
             const int I1 = I + 1 == ncx ? 0 : I + 1;
             rbc__grad_square(qL, qU, nx, J, I, half_h, p0[I], p0[I1], p1[I], p1[I1]);
         }
     }
-    for (j = 1; j < ny; ++j) {
+}
+
+/* node rows 1 + b0 .. b1 */
+static void rbc__grad_gather_rows(void *ctx, int b0, int b1, double *work)
+{
+    const rbc__grad_job *q = (const rbc__grad_job *)ctx;
+    const int nx = q->f->nx;
+    const double *qL = q->f->w[6], *qU = q->f->w[7];
+    int i, j;
+    (void)work;
+    for (j = b0 + 1; j <= b1; ++j) {
         const double *L0 = qL + (size_t)j * nx, *U0 = qU + (size_t)j * nx;
         const double *L1 = L0 - nx, *U1 = U0 - nx; /* cell row j-1 */
-        double *RBC__RESTRICT ox = gx + (size_t)j * nx, *RBC__RESTRICT oy = gy + (size_t)j * nx;
-        if (subtract) {
+        double *RBC__RESTRICT ox = q->gx + (size_t)j * nx, *RBC__RESTRICT oy = q->gy + (size_t)j * nx;
+        if (q->subtract) {
             ox[0] -= -L0[0] + L0[nx - 1] + U1[nx - 1] - U1[0];
             oy[0] -= -U0[0] - L0[nx - 1] + L1[nx - 1] + U1[0];
             RBC__IVDEP
@@ -1805,6 +1955,19 @@ static void rbc__grad_op(const rbc_fluid *f, const double *p, double *gx, double
             }
         }
     }
+}
+
+/* subtract = 0: (gx, gy) = B0^T p; subtract = 1: (gx, gy) -= B0^T p at the
+   interior nodes (the projection's update, without a gradient array).
+   Two parallel stages: the triangles' q by rows of squares, the nodes'
+   gathers by node rows. */
+static void rbc__grad_op(const rbc_fluid *f, const double *p, double *gx, double *gy, int subtract)
+{
+    const int nx = f->nx, ny = f->ny;
+    rbc__grad_job q;
+    q.f = f, q.p = p, q.gx = gx, q.gy = gy, q.subtract = subtract;
+    rbc__parallel(f, f->ncy - 1, rbc__grad_square_rows, &q);
+    rbc__parallel(f, ny - 1, rbc__grad_gather_rows, &q);
     if (!subtract) {
         memset(gx, 0, (size_t)nx * sizeof(double));
         memset(gy, 0, (size_t)nx * sizeof(double));
@@ -1902,48 +2065,101 @@ static int rbc__proj_factor_fast(rbc_fluid *f)
     return RBC_SUCCESS;
 }
 
+/* Three parallel stages (>>parallel) on fixed blocks: groups of
+   RBC__PROJ_ROWS rows J (into z, the forward DFT in x batched over the
+   group's J), groups of RBC__MODE_BLOCK modes k <= ncx/2 (to [J][re/im][k],
+   the sweeps, back, the conjugate modes ncx - k), the row groups again
+   (the inverse DFT, out). */
+#define RBC__PROJ_ROWS 16
+typedef struct rbc__proj_job {
+    const rbc_fluid *f;
+    double *psi, *a, *b; /* a: the spectrum [k][re/im][J]; b: the other buffer */
+} rbc__proj_job;
+
+static void rbc__proj_fwd_rows(void *ctx, int g0, int g1, double *work)
+{
+    const rbc__proj_job *q = (const rbc__proj_job *)ctx;
+    const int ncx = q->f->ncx, ncy = q->f->ncy;
+    int I, J, g;
+    (void)work;
+    for (g = g0; g < g1; ++g) {
+        const int J0 = g * RBC__PROJ_ROWS, Jn = ncy - J0 < RBC__PROJ_ROWS ? ncy - J0 : RBC__PROJ_ROWS;
+        for (I = 0; I < ncx; ++I) {
+            double *zr = q->f->zbuf[0] + (size_t)2 * ncy * I, *zi = zr + ncy;
+            for (J = J0; J < J0 + Jn; ++J) {
+                zr[J] = q->psi[J * ncx + I];
+                zi[J] = 0.0;
+            }
+        }
+        rbc__fft_run_pp(&q->f->fft_coarse, q->f->zbuf[0] + J0, q->f->zbuf[1] + J0, Jn, ncy, 0);
+    }
+}
+
+static void rbc__proj_sweep_modes(void *ctx, int c0, int c1, double *work)
+{
+    const rbc__proj_job *q = (const rbc__proj_job *)ctx;
+    const rbc_fluid *f = q->f;
+    const int ncx = f->ncx, ncy = f->ncy, nmode = ncx / 2 + 1;
+    double *a = q->a, *b = q->b;
+    int J, k, c;
+    (void)work;
+    for (c = c0; c < c1; ++c) {
+        const int k0 = c * RBC__MODE_BLOCK, k1 = nmode - k0 < RBC__MODE_BLOCK ? nmode : k0 + RBC__MODE_BLOCK;
+        const size_t o = (size_t)k0;
+        for (J = 0; J < ncy; ++J)
+            for (k = k0; k < k1; ++k) {
+                b[(size_t)2 * nmode * J + k] = a[(size_t)2 * ncy * k + J];
+                b[(size_t)2 * nmode * J + nmode + k] = a[(size_t)2 * ncy * k + ncy + J];
+            }
+        if (k0 == 0) b[0] = b[nmode] = 0.0; /* mode 0, the pinned node */
+        rbc__chol5_sweep_modes(ncy, nmode, k1 - k0, b + o, f->proj_u + o, f->proj_u + f->proj_ustride + o,
+                               f->proj_u + 2 * f->proj_ustride + o, f->proj_u + 3 * f->proj_ustride + o,
+                               f->proj_invd + o);
+        for (k = k0; k < k1; ++k) {
+            double *zr = a + (size_t)2 * ncy * k, *zi = zr + ncy;
+            for (J = 0; J < ncy; ++J) {
+                zr[J] = b[(size_t)2 * nmode * J + k];
+                zi[J] = b[(size_t)2 * nmode * J + nmode + k];
+            }
+            if (k >= 1 && ncx - k >= nmode) { /* mode ncx - k is the conjugate */
+                double *cr = a + (size_t)2 * ncy * (ncx - k), *ci = cr + ncy;
+                for (J = 0; J < ncy; ++J) {
+                    cr[J] = zr[J];
+                    ci[J] = -zi[J];
+                }
+            }
+        }
+    }
+}
+
+static void rbc__proj_inv_rows(void *ctx, int g0, int g1, double *work)
+{
+    const rbc__proj_job *q = (const rbc__proj_job *)ctx;
+    const int ncx = q->f->ncx, ncy = q->f->ncy;
+    int I, J, g;
+    (void)work;
+    for (g = g0; g < g1; ++g) {
+        const int J0 = g * RBC__PROJ_ROWS, Jn = ncy - J0 < RBC__PROJ_ROWS ? ncy - J0 : RBC__PROJ_ROWS;
+        const double *r = rbc__fft_run_pp(&q->f->fft_coarse, q->a + J0, q->b + J0, Jn, ncy, 1);
+        for (I = 0; I < ncx; ++I) {
+            const double *zr = r + (size_t)2 * ncy * I;
+            for (J = 0; J < Jn; ++J) q->psi[(J0 + J) * ncx + I] = zr[J] / ncx;
+        }
+    }
+}
+
 static int rbc__proj_solve_fast(rbc_fluid *f, double *rhs_psi)
 {
-    const int ncx = f->ncx, ncy = f->ncy, nmode = ncx / 2 + 1;
-    double *z = f->zbuf[0], *a, *b, *r;
-    int I, J, k;
-    for (I = 0; I < ncx; ++I) {
-        double *zr = z + (size_t)2 * ncy * I, *zi = zr + ncy;
-        for (J = 0; J < ncy; ++J) {
-            zr[J] = rhs_psi[J * ncx + I];
-            zi[J] = 0.0;
-        }
-    }
-    /* the spectrum lands in a (zbuf[0] or [1]); b is the other buffer */
-    a = rbc__fft_run_pp(&f->fft_coarse, z, f->zbuf[1], ncy, ncy, 0);
-    b = a == z ? f->zbuf[1] : z;
-    /* modes 0..ncx/2 into [J][re/im][k] (in b), swept together, back */
-    for (J = 0; J < ncy; ++J)
-        for (k = 0; k < nmode; ++k) {
-            b[(size_t)2 * nmode * J + k] = a[(size_t)2 * ncy * k + J];
-            b[(size_t)2 * nmode * J + nmode + k] = a[(size_t)2 * ncy * k + ncy + J];
-        }
-    b[0] = b[nmode] = 0.0; /* mode 0, the pinned node */
-    rbc__chol5_sweep_modes(ncy, nmode, b, f->proj_u, f->proj_u + f->proj_ustride, f->proj_u + 2 * f->proj_ustride,
-                           f->proj_u + 3 * f->proj_ustride, f->proj_invd);
-    for (k = 0; k < nmode; ++k)
-        for (J = 0; J < ncy; ++J) {
-            a[(size_t)2 * ncy * k + J] = b[(size_t)2 * nmode * J + k];
-            a[(size_t)2 * ncy * k + ncy + J] = b[(size_t)2 * nmode * J + nmode + k];
-        }
-    for (k = nmode; k < ncx; ++k) {
-        double *zr = a + (size_t)2 * ncy * k, *zi = zr + ncy;
-        const double *cr = a + (size_t)2 * ncy * (ncx - k), *ci = cr + ncy;
-        for (J = 0; J < ncy; ++J) {
-            zr[J] = cr[J];
-            zi[J] = -ci[J];
-        }
-    }
-    r = rbc__fft_run_pp(&f->fft_coarse, a, b, ncy, ncy, 1);
-    for (I = 0; I < ncx; ++I) {
-        const double *zr = r + (size_t)2 * ncy * I;
-        for (J = 0; J < ncy; ++J) rhs_psi[J * ncx + I] = zr[J] / ncx;
-    }
+    const int ncy = f->ncy, nmode = f->ncx / 2 + 1;
+    const int nrow = (ncy + RBC__PROJ_ROWS - 1) / RBC__PROJ_ROWS;
+    rbc__proj_job q;
+    q.f = f, q.psi = rhs_psi;
+    /* the spectrum lands in zbuf[0] after an even number of passes, else in [1] */
+    q.a = f->fft_coarse.nstages % 2 ? f->zbuf[1] : f->zbuf[0];
+    q.b = q.a == f->zbuf[0] ? f->zbuf[1] : f->zbuf[0];
+    rbc__parallel(f, nrow, rbc__proj_fwd_rows, &q);
+    rbc__parallel(f, (nmode + RBC__MODE_BLOCK - 1) / RBC__MODE_BLOCK, rbc__proj_sweep_modes, &q);
+    rbc__parallel(f, nrow, rbc__proj_inv_rows, &q);
     return RBC_SUCCESS;
 }
 
@@ -2161,18 +2377,27 @@ RBC__INLINE void rbc__advect_cell(const double *RBC__RESTRICT Vx, const double *
        acc = c0 * cur + c1 * acc - (ka A_V cur + kb b(cur)),
    (ka/24 and kb h/24 absorbed here). acc holds phi^{q-1} on entry and
    phi^{q+1} on return, so no output aliases an input (with c1 = 0 it is
-   not read at all). V may alias cur: both are only read. */
-static void rbc__advect_substep(rbc_fluid *f, const double *RBC__RESTRICT Vx,
-                                const double *RBC__RESTRICT Vy, const double *RBC__RESTRICT cur0,
-                                const double *RBC__RESTRICT cur1, double *RBC__RESTRICT acc0,
-                                double *RBC__RESTRICT acc1, double c0, double c1, double ka, double kb)
+   not read at all). V may alias cur: both are only read. Parallel over
+   node rows (>>parallel): a task's first row also needs the cell row
+   below it, which it computes again (the same values). */
+typedef struct rbc__advect_job {
+    size_t nx;
+    const double *Vx, *Vy, *cur0, *cur1;
+    double *acc0, *acc1;
+    double c0, c1, kA, kB;
+} rbc__advect_job;
+
+/* node rows 1 + b0 .. b1 (blocks b: node row b + 1), tb: 2 x 8 x nx */
+static void rbc__advect_rows(void *ctx, int b0, int b1, double *tbuf)
 {
-    const size_t nx = (size_t)f->nx, ny = (size_t)f->ny;
-    const double kA = ka / 24.0, kB = kb * f->h / 24.0;
-    double *RBC__RESTRICT tbuf = f->advect_tb;
+    const rbc__advect_job *d = (const rbc__advect_job *)ctx;
+    const size_t nx = d->nx;
+    const double *RBC__RESTRICT Vx = d->Vx, *RBC__RESTRICT Vy = d->Vy;
+    const double *RBC__RESTRICT cur0 = d->cur0, *RBC__RESTRICT cur1 = d->cur1;
+    const double c0 = d->c0, c1 = d->c1, kA = d->kA, kB = d->kB;
     size_t i, j;
     int comp;
-    for (j = 0; j < ny; ++j) {
+    for (j = (size_t)b0; j <= (size_t)b1; ++j) {
         double *RBC__RESTRICT row = tbuf + (j & 1) * RBC__TB_FIELDS * nx;
         const size_t base = j * nx;
         RBC__IVDEP
@@ -2181,7 +2406,7 @@ static void rbc__advect_substep(rbc_fluid *f, const double *RBC__RESTRICT Vx,
                              base + nx + i + 1, kA, kB);
         rbc__advect_cell(Vx, Vy, cur0, cur1, row, nx, nx - 1, base + nx - 1, base, base + 2 * nx - 1,
                          base + nx, kA, kB);
-        if (j == 0) continue;
+        if (j == (size_t)b0) continue; /* the cell row below the task's first node row */
         for (comp = 0; comp < 2; ++comp) {
             /* corners of this cell row (a, b) and of the row below (c, d) */
             const double *RBC__RESTRICT ra = row + (size_t)comp * 4 * nx;
@@ -2189,7 +2414,7 @@ static void rbc__advect_substep(rbc_fluid *f, const double *RBC__RESTRICT Vx,
             const double *RBC__RESTRICT pc = tbuf + ((j - 1) & 1) * RBC__TB_FIELDS * nx + (size_t)comp * 4 * nx + 2 * nx;
             const double *RBC__RESTRICT pd = pc + nx;
             const double *RBC__RESTRICT cu = (comp ? cur1 : cur0) + base;
-            double *RBC__RESTRICT ac = (comp ? acc1 : acc0) + base;
+            double *RBC__RESTRICT ac = (comp ? d->acc1 : d->acc0) + base;
             /* i = 0 wraps to i-1 = nx-1; c1 = 0: acc is output only (not read) */
             if (c1 == 0.0) {
                 ac[0] = c0 * cu[0] - (ra[0] + rb[nx - 1] + pd[nx - 1] + pc[0]);
@@ -2202,6 +2427,17 @@ static void rbc__advect_substep(rbc_fluid *f, const double *RBC__RESTRICT Vx,
             }
         }
     }
+}
+
+static void rbc__advect_substep(rbc_fluid *f, const double *Vx, const double *Vy, const double *cur0,
+                                const double *cur1, double *acc0, double *acc1, double c0, double c1, double ka,
+                                double kb)
+{
+    rbc__advect_job d;
+    d.nx = (size_t)f->nx;
+    d.Vx = Vx, d.Vy = Vy, d.cur0 = cur0, d.cur1 = cur1, d.acc0 = acc0, d.acc1 = acc1;
+    d.c0 = c0, d.c1 = c1, d.kA = ka / 24.0, d.kB = kb * f->h / 24.0;
+    rbc__parallel(f, f->ny - 1, rbc__advect_rows, &d);
 }
 
 /* Advect (phx, phy) by the frozen field V with Q sub-steps into work arrays
@@ -2259,6 +2495,39 @@ typedef struct rbc__advection_plan {
     rbc_fluid_stats stats;
 } rbc__advection_plan;
 
+/* The scan of the plan, node rows b0..b1-1, branch-free in 8 lanes (it
+   vectorizes): the largest |V|^2 into work[0], and into work[1] a sum of
+   x - x over V, |V|^2 and the force, exactly 0 unless one is NaN or Inf */
+typedef struct rbc__scan_job {
+    int nx;
+    const double *Vx, *Vy, *gx, *gy;
+} rbc__scan_job;
+
+static void rbc__scan_rows(void *ctx, int b0, int b1, double *work)
+{
+    const rbc__scan_job *d = (const rbc__scan_job *)ctx;
+    const size_t k0 = (size_t)b0 * d->nx, k1 = (size_t)b1 * d->nx;
+    const double *RBC__RESTRICT Vx = d->Vx, *RBC__RESTRICT Vy = d->Vy, *RBC__RESTRICT gx = d->gx,
+                 *RBC__RESTRICT gy = d->gy;
+    double m[8] = {0, 0, 0, 0, 0, 0, 0, 0}, z[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    size_t k;
+    int l;
+    for (k = k0; k + 8 <= k1; k += 8)
+        for (l = 0; l < 8; ++l) {
+            const double s = Vx[k + l] * Vx[k + l] + Vy[k + l] * Vy[k + l];
+            m[l] = s > m[l] ? s : m[l];
+            z[l] += (s - s) + (gx[k + l] - gx[k + l]) + (gy[k + l] - gy[k + l]);
+        }
+    for (; k < k1; ++k) {
+        const double s = Vx[k] * Vx[k] + Vy[k] * Vy[k];
+        m[0] = s > m[0] ? s : m[0];
+        z[0] += (s - s) + (gx[k] - gx[k]) + (gy[k] - gy[k]);
+    }
+    for (l = 1; l < 8; ++l) m[0] = m[l] > m[0] ? m[l] : m[0], z[0] += z[l];
+    work[0] = m[0];
+    work[1] = z[0] == 0.0 ? 0.0 : 1.0;
+}
+
 static int rbc__stage_advection_plan(rbc_fluid *f, const double *Vx, const double *Vy, const double *Fx,
                                      const double *Fy, double dt, rbc__advection_plan *plan)
 {
@@ -2268,13 +2537,18 @@ static int rbc__stage_advection_plan(rbc_fluid *f, const double *Vx, const doubl
     /* without forces the loop reads V twice (cached) rather than branching */
     const double *gx = Fx ? Fx : Vx, *gy = Fy ? Fy : Vy;
     double vmax2 = 0, vmax, cfl;
-    int k, bad = 0;
-    /* branch-free (vectorizes); the node is looked up only when one is bad */
-    for (k = 0; k < f->nnode; ++k) {
-        const double s = Vx[k] * Vx[k] + Vy[k] * Vy[k];
-        bad |= !(s <= 1e300) | !(gx[k] - gx[k] == 0.0) | !(gy[k] - gy[k] == 0.0); /* NaN or Inf */
-        vmax2 = s > vmax2 ? s : vmax2;
+    int k, t, bad = 0;
+    rbc__scan_job job;
+    job.nx = nx, job.Vx = Vx, job.Vy = Vy, job.gx = gx, job.gy = gy;
+    for (t = 0; t < f->ntask; ++t) f->task_work[RBC__TASK_WORK(nx) * (size_t)t] = 0.0,
+                                   f->task_work[RBC__TASK_WORK(nx) * (size_t)t + 1] = 0.0;
+    rbc__parallel(f, f->ny + 1, rbc__scan_rows, &job);
+    for (t = 0; t < f->ntask; ++t) { /* max and sum of zeros: exact, in any order */
+        const double *r = f->task_work + RBC__TASK_WORK(nx) * (size_t)t;
+        vmax2 = r[0] > vmax2 ? r[0] : vmax2;
+        bad |= !(r[1] == 0.0);
     }
+    bad |= !(vmax2 <= 1e300);
     if (bad)
         for (k = 0; k < f->nnode; ++k) {
             if (!(Vx[k] * Vx[k] + Vy[k] * Vy[k] <= 1e300))
@@ -2402,24 +2676,25 @@ static void rbc__diff_rhs(const rbc_fluid *f, const double *su, const double *sv
 /* The FFT runs on blocks of RBC__DIFF_BLOCK rows at a time, small enough to
    stay in cache through all radix passes; assembling the right-hand side and
    the transposes are fused into the block copies. The spectrum is kept as
-   [j][re/im][k], so each step of the tridiagonal sweeps runs over every mode
-   at once in one contiguous loop, and the sweeps are fused into the block
-   loops: forward elimination as the blocks come out of the forward FFT
-   (rows in increasing j), back substitution block by block in decreasing j
-   just before each block's inverse FFT. With L D L^T from dpttrf
-   (e_j = -mu/d_j) only 1/d_j is needed:
-       y_j = b_j + mu (1/d_{j-1}) y_{j-1},   x_j = (1/d_j) (y_j + mu x_{j+1}). */
-#define RBC__DIFF_BLOCK 16
-static void rbc__ldl_forward(int j_begin, int j_end, int nk, double mu, double *RBC__RESTRICT z,
+   [j][re/im][k], so each step of the tridiagonal sweeps runs over a group
+   of RBC__MODE_BLOCK modes at once in one contiguous loop. Three parallel
+   stages (>>parallel): row blocks forward (right side, FFT, into the
+   spectrum), mode groups (both sweeps over all j), row blocks back
+   (inverse FFT, out). With L D L^T from dpttrf (e_j = -mu/d_j) only 1/d_j
+   is needed:
+       y_j = b_j + mu (1/d_{j-1}) y_{j-1},   x_j = (1/d_j) (y_j + mu x_{j+1}).
+   z and invd point at the group's first mode; rows are 2 nk (z) and nk
+   (invd) apart, kn modes in the group. */
+static void rbc__ldl_forward(int m, int nk, int kn, double mu, double *RBC__RESTRICT z,
                              const double *RBC__RESTRICT invd)
 {
     const size_t row = (size_t)2 * nk; /* re and im of all modes */
     int j, k;
-    for (j = j_begin > 0 ? j_begin : 1; j < j_end; ++j) {
+    for (j = 1; j < m; ++j) {
         double *zj = z + row * j;
         const double *zp = zj - row, *dp = invd + (size_t)nk * (j - 1);
         RBC__IVDEP
-        for (k = 0; k < nk; ++k) {
+        for (k = 0; k < kn; ++k) {
             const double c = mu * dp[k];
             zj[k] += c * zp[k];
             zj[nk + k] += c * zp[nk + k];
@@ -2427,28 +2702,26 @@ static void rbc__ldl_forward(int j_begin, int j_end, int nk, double mu, double *
     }
 }
 
-static void rbc__ldl_backward(int j_begin, int j_end, int m, int nk, double mu, double *RBC__RESTRICT z,
+static void rbc__ldl_backward(int m, int nk, int kn, double mu, double *RBC__RESTRICT z,
                               const double *RBC__RESTRICT invd)
 {
     const size_t row = (size_t)2 * nk;
     int j, k;
-    for (j = j_end - 1; j >= j_begin; --j) {
-        double *zj = z + row * j;
-        const double *dj = invd + (size_t)nk * j;
-        if (j == m - 1) {
-            for (k = 0; k < nk; ++k) {
-                zj[k] *= dj[k];
-                zj[nk + k] *= dj[k];
-            }
-            continue;
+    {
+        double *zj = z + row * (m - 1);
+        const double *dj = invd + (size_t)nk * (m - 1);
+        for (k = 0; k < kn; ++k) {
+            zj[k] *= dj[k];
+            zj[nk + k] *= dj[k];
         }
-        {
-            const double *zn = zj + row;
-            RBC__IVDEP
-            for (k = 0; k < nk; ++k) {
-                zj[k] = dj[k] * (zj[k] + mu * zn[k]);
-                zj[nk + k] = dj[k] * (zj[nk + k] + mu * zn[nk + k]);
-            }
+    }
+    for (j = m - 2; j >= 0; --j) {
+        double *zj = z + row * j;
+        const double *dj = invd + (size_t)nk * j, *zn = zj + row;
+        RBC__IVDEP
+        for (k = 0; k < kn; ++k) {
+            zj[k] = dj[k] * (zj[k] + mu * zn[k]);
+            zj[nk + k] = dj[k] * (zj[nk + k] + mu * zn[nk + k]);
         }
     }
 }
@@ -2497,25 +2770,31 @@ RBC__INLINE void rbc__spec_to_block(const double *RBC__RESTRICT z, double *RBC__
         }
 }
 
-static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy,
-                                double *ou, double *ov)
+typedef struct rbc__diff_job {
+    const rbc_fluid *f;
+    const double *su, *sv, *fx, *fy;
+    double *ou, *ov;
+    double alpha, mu, h2, on, gxb, gyb;
+} rbc__diff_job;
+
+/* row blocks b0..b1-1: the right side, the forward FFT, into the spectrum */
+static void rbc__diff_fwd_blocks(void *ctx, int b0, int b1, double *work)
 {
-    const int nx = f->nx, ny = f->ny, m = ny - 1, JB = RBC__DIFF_BLOCK, homog = su == NULL;
-    const double alpha = homog ? 0.0 : f->cfg.density * f->h * f->h / f->dt_diff, mu = f->cfg.viscosity;
-    const double h2 = f->h * f->h, inv = 1.0 / nx, on = homog ? 0.0 : 1.0;
-    const double gxb = on * h2 * f->cfg.body_force_x, gyb = on * h2 * f->cfg.body_force_y;
-    double *z = f->zbuf[0];                               /* spectrum [j][re/im][k]  */
-    double *A = f->zbuf[1], *Bs = A + (size_t)2 * JB * nx; /* block and its scratch   */
-    int i, j, j0;
-    if (homog) su = fx, sv = fy; /* read, times alpha = 0 */
-    for (j0 = 0; j0 < m; j0 += JB) {
-        const int jb = m - j0 < JB ? m - j0 : JB;
+    const rbc__diff_job *d = (const rbc__diff_job *)ctx;
+    const rbc_fluid *f = d->f;
+    const int nx = f->nx, ny = f->ny, m = ny - 1, JB = RBC__DIFF_BLOCK;
+    const double alpha = d->alpha, h2 = d->h2, gyb = d->gyb;
+    const double *su = d->su, *sv = d->sv, *fx = d->fx, *fy = d->fy;
+    double *A = work, *Bs = work + (size_t)2 * JB * nx; /* block and its scratch */
+    int i, j, b;
+    for (b = b0; b < b1; ++b) {
+        const int j0 = b * JB, jb = m - j0 < JB ? m - j0 : JB;
         double wall[RBC__DIFF_BLOCK];
         const size_t r0 = (size_t)(j0 + 1) * nx; /* first grid row of the block */
         for (j = 0; j < JB; ++j) {
             const int jj = j0 + j + 1;
-            wall[j] = gxb + on * ((jj == 1 ? mu * f->cfg.wall_speed_bottom : 0.0) +
-                                  (jj == ny - 1 ? mu * f->cfg.wall_speed_top : 0.0));
+            wall[j] = d->gxb + d->on * ((jj == 1 ? d->mu * f->cfg.wall_speed_bottom : 0.0) +
+                                        (jj == ny - 1 ? d->mu * f->cfg.wall_speed_top : 0.0));
         }
         if (jb == JB) {
             for (i = 0; i < nx; ++i) {
@@ -2536,32 +2815,73 @@ static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv
                 }
             }
         }
-        rbc__block_to_spec(rbc__fft_run_pp(&f->fft_fine, A, Bs, jb, JB, 0), z + (size_t)2 * nx * j0, nx, jb);
-        rbc__ldl_forward(j0, j0 + jb, nx, mu, z, f->diff_invd);
+        rbc__block_to_spec(rbc__fft_run_pp(&f->fft_fine, A, Bs, jb, JB, 0), f->zbuf[0] + (size_t)2 * nx * j0, nx, jb);
     }
-    for (j0 = ((m - 1) / JB) * JB; j0 >= 0; j0 -= JB) {
-        const int jb = m - j0 < JB ? m - j0 : JB;
-        rbc__ldl_backward(j0, j0 + jb, m, nx, mu, z, f->diff_invd);
-        rbc__spec_to_block(z + (size_t)2 * nx * j0, A, nx, jb);
-        {
-            /* the inverse transform ends in A or in its scratch Bs */
-            const double *RBC__RESTRICT X = rbc__fft_run_pp(&f->fft_fine, A, Bs, jb, JB, 1);
-            double *RBC__RESTRICT u = ou + (size_t)(j0 + 1) * nx, *RBC__RESTRICT v = ov + (size_t)(j0 + 1) * nx;
-            if (jb == JB) {
-                for (i = 0; i < nx; ++i)
-                    for (j = 0; j < JB; ++j) {
-                        u[(size_t)j * nx + i] = X[(size_t)2 * JB * i + j] * inv;
-                        v[(size_t)j * nx + i] = X[(size_t)2 * JB * i + JB + j] * inv;
-                    }
-            } else {
-                for (i = 0; i < nx; ++i)
-                    for (j = 0; j < jb; ++j) {
-                        u[(size_t)j * nx + i] = X[(size_t)2 * JB * i + j] * inv;
-                        v[(size_t)j * nx + i] = X[(size_t)2 * JB * i + JB + j] * inv;
-                    }
-            }
+}
+
+/* mode groups c0..c1-1: both sweeps over every row */
+static void rbc__diff_sweep_blocks(void *ctx, int c0, int c1, double *work)
+{
+    const rbc__diff_job *d = (const rbc__diff_job *)ctx;
+    const int nx = d->f->nx, m = d->f->ny - 1;
+    int c;
+    (void)work;
+    for (c = c0; c < c1; ++c) {
+        const int k0 = c * RBC__MODE_BLOCK, kn = nx - k0 < RBC__MODE_BLOCK ? nx - k0 : RBC__MODE_BLOCK;
+        rbc__ldl_forward(m, nx, kn, d->mu, d->f->zbuf[0] + k0, d->f->diff_invd + k0);
+        rbc__ldl_backward(m, nx, kn, d->mu, d->f->zbuf[0] + k0, d->f->diff_invd + k0);
+    }
+}
+
+/* row blocks b0..b1-1: from the spectrum, the inverse FFT, out */
+static void rbc__diff_inv_blocks(void *ctx, int b0, int b1, double *work)
+{
+    const rbc__diff_job *d = (const rbc__diff_job *)ctx;
+    const rbc_fluid *f = d->f;
+    const int nx = f->nx, m = f->ny - 1, JB = RBC__DIFF_BLOCK;
+    const double inv = 1.0 / nx;
+    double *A = work, *Bs = work + (size_t)2 * JB * nx;
+    int i, j, b;
+    for (b = b0; b < b1; ++b) {
+        const int j0 = b * JB, jb = m - j0 < JB ? m - j0 : JB;
+        const double *RBC__RESTRICT X;
+        double *RBC__RESTRICT u = d->ou + (size_t)(j0 + 1) * nx, *RBC__RESTRICT v = d->ov + (size_t)(j0 + 1) * nx;
+        rbc__spec_to_block(f->zbuf[0] + (size_t)2 * nx * j0, A, nx, jb);
+        X = rbc__fft_run_pp(&f->fft_fine, A, Bs, jb, JB, 1); /* ends in A or in its scratch Bs */
+        if (jb == JB) {
+            for (i = 0; i < nx; ++i)
+                for (j = 0; j < JB; ++j) {
+                    u[(size_t)j * nx + i] = X[(size_t)2 * JB * i + j] * inv;
+                    v[(size_t)j * nx + i] = X[(size_t)2 * JB * i + JB + j] * inv;
+                }
+        } else {
+            for (i = 0; i < nx; ++i)
+                for (j = 0; j < jb; ++j) {
+                    u[(size_t)j * nx + i] = X[(size_t)2 * JB * i + j] * inv;
+                    v[(size_t)j * nx + i] = X[(size_t)2 * JB * i + JB + j] * inv;
+                }
         }
     }
+}
+
+static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy,
+                                double *ou, double *ov)
+{
+    const int m = f->ny - 1, homog = su == NULL;
+    const int nblock = (m + RBC__DIFF_BLOCK - 1) / RBC__DIFF_BLOCK;
+    const int ngroup = (f->nx + RBC__MODE_BLOCK - 1) / RBC__MODE_BLOCK;
+    rbc__diff_job d;
+    d.f = f;
+    d.alpha = homog ? 0.0 : f->cfg.density * f->h * f->h / f->dt_diff;
+    d.mu = f->cfg.viscosity;
+    d.h2 = f->h * f->h;
+    d.on = homog ? 0.0 : 1.0;
+    d.gxb = d.on * d.h2 * f->cfg.body_force_x, d.gyb = d.on * d.h2 * f->cfg.body_force_y;
+    d.su = homog ? fx : su, d.sv = homog ? fy : sv; /* homogeneous: read, times alpha = 0 */
+    d.fx = fx, d.fy = fy, d.ou = ou, d.ov = ov;
+    rbc__parallel(f, nblock, rbc__diff_fwd_blocks, &d);
+    rbc__parallel(f, ngroup, rbc__diff_sweep_blocks, &d);
+    rbc__parallel(f, nblock, rbc__diff_inv_blocks, &d);
     return RBC_SUCCESS;
 }
 
@@ -3468,7 +3788,6 @@ RBC_IB_DEF void rbc_fluid_destroy(rbc_fluid *f)
     rbc__free(&mem, f->stress_rows);
     rbc__free(&mem, f->flux_r);
     rbc__free(&mem, f->cwork);
-    rbc__free(&mem, f->advect_tb);
     rbc__free(&mem, f->proj_cs);
     rbc__free(&mem, f->zbuf[0]);
     rbc__free(&mem, f->zbuf[1]);
@@ -3484,6 +3803,7 @@ RBC_IB_DEF void rbc_fluid_destroy(rbc_fluid *f)
     rbc__free(&mem, f->ref_proj_ab);
     rbc__free(&mem, f->ref_diff_ab);
     rbc__free(&mem, f->ref_rhs);
+    rbc__free(&mem, f->task_work);
     rbc__free(&mem, f);
 }
 
@@ -3546,7 +3866,8 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
     if (cfg->viscous_solver == RBC_VISCOUS_PCG) RBC__ALLOC(f->pcg, 8 * (size_t)f->nnode);
     RBC__ALLOC(f->stress_rows, 12 * (size_t)(f->nx + 1) + 4 * (size_t)f->nx);
     RBC__ALLOC(f->cwork, 2 * (size_t)f->ncnode);
-    RBC__ALLOC(f->advect_tb, (size_t)2 * RBC__TB_FIELDS * f->nx);
+    f->ntask = cfg->threads;
+    RBC__ALLOC(f->task_work, (size_t)f->ntask * RBC__TASK_WORK(f->nx));
     RBC__ALLOC(f->proj_cs, (size_t)4 * f->ncx * (f->ncy - 1));
     RBC__ALLOC(f->stencil, (size_t)f->ncy * 25);
     rbc__probe_stencil(f);
@@ -3682,6 +4003,29 @@ RBC_IB_DEF rbc_fluid_config rbc_fluid_config_get(const rbc_fluid *f)
     return f ? f->cfg : c;
 }
 RBC_IB_DEF const char *rbc_fluid_message(const rbc_fluid *f) { return f ? f->msg : "fluid is NULL"; }
+
+RBC_IB_DEF int rbc_fluid_set_parallel(rbc_fluid *f, int threads, rbc_parallel_for_fn parallel_for, void *user)
+{
+    double *work;
+    if (!f) return RBC_ERROR_INVALID_ARGUMENT;
+    f->msg[0] = 0;
+    if (threads < 1 || threads > RBC__MAX_THREADS)
+        return rbc__fail(f, RBC_ERROR_INVALID_ARGUMENT, "rbc_fluid_set_parallel: threads = %d: must be in [1, %d]",
+                         threads, RBC__MAX_THREADS);
+    if (threads != f->ntask) {
+        work = rbc__alloc_doubles(&f->mem, (size_t)threads * RBC__TASK_WORK(f->nx));
+        if (!work)
+            return rbc__fail(f, RBC_ERROR_OUT_OF_MEMORY, "rbc_fluid_set_parallel: out of memory for %d tasks' work",
+                             threads);
+        rbc__free(&f->mem, f->task_work);
+        f->task_work = work;
+        f->ntask = threads;
+    }
+    f->cfg.threads = threads;
+    f->cfg.parallel_for = parallel_for;
+    f->cfg.parallel_user = user;
+    return RBC_SUCCESS;
+}
 
 /* The fluid in a checkpoint (>>checkpoint): its config, then the state
    t, step, stats, u, v, p, fx, fy, and (version 2 on) i64 1 and the
@@ -8410,6 +8754,13 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
             (>>motion, every kind), appended to series.csv with the kind;
             the VTP a "kind" point array. Changed: the placement checks'
             messages name the calling function and say "body" for "cell".
+            Threads (>>parallel): rbc_fluid_config.threads, parallel_for
+            and parallel_user, rbc_fluid_set_parallel, rbc_task_fn,
+            rbc_parallel_for_fn and, with RBC_IB_OPENMP,
+            rbc_parallel_for_openmp; results bit-identical for any thread
+            count (not stored in checkpoints). The stages run over fixed
+            blocks of rows and groups of 16 modes; every result is
+            bit-identical to before (tests/reference.sh).
      0.2.0  the Lie step as named stages with one force hook (rbc_fluid_step
             and rbc_sim_step share it); immersed bodies behind a per-kind
             table (the membrane the first kind); checkpoint version 2 (kind

@@ -317,6 +317,24 @@ static void c_fluid_config_get_null(void)
     rbc_fluid_config c = rbc_fluid_config_get(NULL);
     note("rbc_fluid_config_get(NULL): returned (nx = %d, dt = %g): defined, no crash", c.nx, c.dt);
 }
+static void c_fluid_set_parallel_bad(void)
+{
+    rbc_fluid_config c = small_fluid_config(32, 32, 20e-6);
+    rbc_fluid *f = NULL;
+    char msg[256];
+    int rc;
+    expect_invalid_nomsg("rbc_fluid_set_parallel(NULL, 2, ...)", rbc_fluid_set_parallel(NULL, 2, NULL, NULL));
+    c.threads = 0;
+    rc = rbc_fluid_create(&c, NULL, &f, msg, sizeof msg);
+    expect_error("rbc_fluid_create(threads = 0)", rc, RBC_ERROR_INVALID_ARGUMENT, msg);
+    EXPECT(strstr(msg, "threads") != NULL, "the message does not name threads: %s", msg);
+    if (!(f = small_fluid())) return;
+    rc = rbc_fluid_set_parallel(f, 257, NULL, NULL);
+    expect_error("rbc_fluid_set_parallel(f, 257, ...)", rc, RBC_ERROR_INVALID_ARGUMENT, rbc_fluid_message(f));
+    EXPECT(strstr(rbc_fluid_message(f), "threads = 257") != NULL, "the message does not name threads: %s",
+           rbc_fluid_message(f));
+    EXPECT(rbc_fluid_step(f) == RBC_SUCCESS, "a refused thread count broke the fluid: %s", rbc_fluid_message(f));
+}
 static void c_fluid_message_null(void)
 {
     const char *m = rbc_fluid_message(NULL);
@@ -1281,6 +1299,7 @@ static const struct {
     {"fluid_stats_get_null", c_fluid_stats_get_null, 0},
     {"fluid_config_get_null", c_fluid_config_get_null, 0},
     {"fluid_message_null", c_fluid_message_null, 0},
+    {"fluid_set_parallel_bad", c_fluid_set_parallel_bad, 0},
     {"fluid_set_velocity_null", c_fluid_set_velocity_null, 0},
     {"fluid_set_wall_speeds_null", c_fluid_set_wall_speeds_null, 0},
     {"fluid_set_body_force_null", c_fluid_set_body_force_null, 0},

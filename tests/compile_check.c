@@ -5,6 +5,10 @@
 #include "../rbc_ib.h"
 #include <stdio.h>
 
+#ifdef RBC_IB_OPENMP
+static void cc_task(void *arg, int i) { ((int *)arg)[i] = i; }
+#endif
+
 int main(void)
 {
     rbc_fluid_config c = rbc_fluid_config_init();
@@ -31,6 +35,17 @@ int main(void)
     if (rc == RBC_SUCCESS) rc = rbc_fluid_advect(f);
     if (rc == RBC_SUCCESS) rc = rbc_fluid_diffuse(f);
     if (rc == RBC_SUCCESS) rc = rbc_fluid_set_velocity(f, rbc_fluid_velocity_x(f), rbc_fluid_velocity_y(f));
+#ifdef RBC_IB_OPENMP
+    if (rc == RBC_SUCCESS) rc = rbc_fluid_set_parallel(f, 2, rbc_parallel_for_openmp, NULL);
+    {
+        int ids[3] = {-1, -1, -1};
+        rbc_parallel_for_openmp(NULL, 3, cc_task, ids);
+        if (ids[0] != 0 || ids[1] != 1 || ids[2] != 2) rc = RBC_ERROR_INVALID_ARGUMENT;
+    }
+#else
+    if (rc == RBC_SUCCESS) rc = rbc_fluid_set_parallel(f, 2, NULL, NULL);
+#endif
+    if (rc == RBC_SUCCESS) rc = rbc_fluid_step(f);
     {
         double div[60];
         rbc_fluid_divergence(f, div);

@@ -22,6 +22,7 @@ int test_failures = 0;
 #include "test_contact.c"
 #include "test_suspension.c"
 #include "test_rigid.c"
+#include "test_parallel.c"
 
 static const test_case all_tests[] = {
     FFT_TESTS
@@ -38,6 +39,7 @@ static const test_case all_tests[] = {
     CONTACT_TESTS
     SUSPENSION_TESTS
     RIGID_TESTS
+    PARALLEL_TESTS
 };
 
 /* the long physics runs (E1-E4 at the paper's grid, periodicity) */

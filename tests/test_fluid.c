@@ -689,8 +689,12 @@ static void test_band_solves_match_lapack(void)
         double *z = (double *)malloc(sizeof(double) * 2 * nx * m), *b = (double *)malloc(sizeof(double) * m);
         double *z0 = (double *)malloc(sizeof(double) * 2 * nx * m);
         for (k = 0; k < 2 * nx * m; ++k) z0[k] = z[k] = test_rand(&seed);
-        rbc__ldl_forward(0, m, nx, c.viscosity, z, f->diff_invd);
-        rbc__ldl_backward(0, m, m, nx, c.viscosity, z, f->diff_invd);
+        /* in the solver's groups of modes (nx = 20: a full group and a part) */
+        for (k = 0; k < nx; k += RBC__MODE_BLOCK) {
+            const int kn = nx - k < RBC__MODE_BLOCK ? nx - k : RBC__MODE_BLOCK;
+            rbc__ldl_forward(m, nx, kn, c.viscosity, z + k, f->diff_invd + k);
+            rbc__ldl_backward(m, nx, kn, c.viscosity, z + k, f->diff_invd + k);
+        }
         for (k = 0; k < nx; ++k) {
             const int kk = k <= nx / 2 ? k : nx - k;
             int part;
@@ -715,7 +719,7 @@ static void test_band_solves_match_lapack(void)
         double *x = (double *)malloc(sizeof(double) * 2 * nm * n), *x0 = (double *)malloc(sizeof(double) * 2 * nm * n);
         double *b = (double *)malloc(sizeof(double) * 2 * n);
         for (k = 0; k < 2 * nm * n; ++k) x0[k] = x[k] = test_rand(&seed);
-        rbc__chol5_sweep_modes(n, nm, x, f->proj_u, f->proj_u + f->proj_ustride, f->proj_u + 2 * f->proj_ustride,
+        rbc__chol5_sweep_modes(n, nm, nm, x, f->proj_u, f->proj_u + f->proj_ustride, f->proj_u + 2 * f->proj_ustride,
                                f->proj_u + 3 * f->proj_ustride, f->proj_invd);
         for (k = 0; k < nm; ++k) {
             rbc__lint info = 0;

@@ -85,10 +85,13 @@ static int time_steps(rbc_fluid *f, int steps, double *median, double *fastest)
     return 0;
 }
 
+static int bench_threads = 1; /* threads=T on the command line: every fluid's tasks */
+
 static rbc_fluid_config box(int n, rbc_solver solver)
 {
     rbc_fluid_config c = rbc_fluid_config_init(); /* 20 x 20 um, dt = 1 us */
     c.nx = c.ny = n;
+    c.threads = bench_threads;
     c.wall_speed_bottom = 5e-3;
     c.wall_speed_top = -5e-3;
     c.solver = (int)solver;
@@ -338,6 +341,7 @@ int main(int argc, char **argv)
     rbc_allocator a;
     char msg[512], refbuf[64];
     double t0, setup, ms, ms_min = 0, ref_ms = 0;
+    if (argc > 1 && strncmp(argv[argc - 1], "threads=", 8) == 0) bench_threads = atoi(argv[--argc] + 8);
     if (argc >= 6 && strcmp(argv[1], "step") == 0 && strncmp(argv[5], "lambda=", 7) == 0)
         return bench_lambda(atoi(argv[2]), atoi(argv[3]), atoi(argv[4]), atof(argv[5] + 7));
     if (argc >= 4 && strcmp(argv[1], "step") == 0)

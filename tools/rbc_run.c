@@ -411,6 +411,7 @@ static int create_sim(run *r, rbc_sim_config *sc)
     sc->fluid.viscosity = p->mu;
     sc->fluid.density = p->rho;
     sc->fluid.cfl_max = p->cfl;
+    sc->fluid.threads = p->threads; /* run by OpenMP when built with RBC_IB_OPENMP (the library's default) */
     sc->fluid.scheme = strcmp(p->scheme, "order2") ? RBC_SCHEME_LIE : RBC_SCHEME_ORDER2;
     sc->coupling = strcmp(p->coupling, "semi_implicit") ? RBC_COUPLING_EXPLICIT : RBC_COUPLING_SEMI_IMPLICIT;
     sc->viscosity_ratio = p->viscosity_ratio;
@@ -473,6 +474,9 @@ static int set_up(run *r, rbc_sim_config *sc)
     if (strcmp(p->restart, "none") != 0) {
         if (rbc_sim_load(p->restart, &r->alloc, &r->sim, r->msg, sizeof r->msg) != RBC_SUCCESS)
             return fprintf(stderr, "rbc_run: restart=%s: %s\n", p->restart, r->msg), 2;
+        /* a checkpoint keeps no threads: this run's */
+        if (rbc_fluid_set_parallel(rbc_sim_fluid(r->sim), p->threads, NULL, NULL) != RBC_SUCCESS)
+            return fprintf(stderr, "rbc_run: threads=%d: %s\n", p->threads, rbc_fluid_message(rbc_sim_fluid(r->sim))), 2;
         { /* the box is the checkpoint's: the pictures, the rheology's bins and the plasma's parabola use it */
             const rbc_fluid_config fc = rbc_fluid_config_get(rbc_sim_fluid(r->sim));
             p->width = fc.length, p->height = fc.height;

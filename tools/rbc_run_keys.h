@@ -19,7 +19,7 @@ typedef struct params {
         stop_center, stretch_modulus, bend_modulus, viscosity_ratio, hct, gap, contact_energy, contact_range, flux,
         t_avg_start, platelet_a, platelet_b, rigid_stiffness;
     int grid, nodes, cells, every, vtk, png, png_width, marker, check, checkpoint_every, minimize, seed, rheology,
-        platelets, platelet_nodes;
+        platelets, platelet_nodes, threads;
 } params;
 
 typedef struct key {
@@ -80,6 +80,8 @@ static const key keys[] = {
     KD(platelet_a, "m", 0, 1e-4, 1, "their semi-axis along their length (case=jeffery: 2e-6)"),
     KD(platelet_b, "m", 0, 1e-4, 1, "their semi-axis across (case=jeffery: 1e-6)"),
     KI(platelet_nodes, "", 0, 100000, "markers per platelet (0: spacing about h)"),
+    KI(threads, "", 1, 256, "threads of the step (OpenMP when built with RBC_IB_OPENMP: make builds it so); the "
+                            "results do not depend on it"),
     KD(rigid_stiffness, "N/m^2", 0, 1e12, 0, "the tethers' kappa (0: the library's automatic value, >>rigid)"),
     KD(y0, "m", 0, 1e-2, 1, "height of the cell centres"),
     KD(dpdx, "Pa/m", -1e12, 1e12, 0, "driving pressure gradient -dp/dx (> 0 drives toward +x)"),
@@ -181,6 +183,7 @@ static void defaults(params *p, const char *c)
     snprintf(p->viscous_solver, sizeof p->viscous_solver, "fast");
     p->hct = 0.3;
     p->seed = 1;
+    p->threads = 1;
     p->gap = 0.3e-6;
     p->contact_energy = strcmp(c, "suspension") ? 0.0 : 3e-14;
     p->contact_range = 0.0;

@@ -1,0 +1,182 @@
+/* Threads (>>parallel): a step split into 1, 2, 3 or 5 tasks gives the same
+   fields and nodes to the last bit, whether the tasks run on the host's
+   threads (a pthread parallel for, as a host's pool would) or one after
+   another in reverse order. Every stage cuts its work into blocks fixed by
+   the grid, so the comparison is exact (memcmp), not a tolerance. The grid
+   (96 x 40) is no multiple of the block sizes: 39 interior rows are 16 +
+   16 + 7 rows, 96 modes 6 groups, the 25 pressure modes 16 + 9. */
+#include <pthread.h>
+
+typedef struct par_pool {
+    int calls; /* parallel_for calls seen (the host's callback is used) */
+    int reverse; /* 1: run the tasks on this thread, last first */
+} par_pool;
+
+typedef struct par_arg {
+    rbc_task_fn task;
+    void *arg;
+    int i;
+} par_arg;
+
+static void *par_thread(void *p)
+{
+    const par_arg *a = (const par_arg *)p;
+    a->task(a->arg, a->i);
+    return NULL;
+}
+
+/* a thread per task but the first, which runs here */
+static void par_for(void *user, int n, rbc_task_fn task, void *arg)
+{
+    par_pool *pool = (par_pool *)user;
+    pthread_t th[8];
+    par_arg a[8];
+    int i, started = 0;
+    pool->calls++;
+    if (pool->reverse || n > 8) {
+        for (i = n - 1; i >= 0; --i) task(arg, i);
+        return;
+    }
+    for (i = 1; i < n; ++i) {
+        a[i].task = task, a[i].arg = arg, a[i].i = i;
+        if (pthread_create(&th[i], NULL, par_thread, &a[i]) != 0) break;
+        started = i;
+    }
+    task(arg, 0);
+    for (i = started + 1; i < n; ++i) task(arg, i); /* those that could not start */
+    for (i = 1; i <= started; ++i) pthread_join(th[i], NULL);
+}
+
+/* two cells, a rigid disk, contact, shear plus a body force on 96 x 40 */
+static rbc_sim *par_sim(int scheme, int coupling, int threads, par_pool *pool)
+{
+    rbc_sim_config c = rbc_sim_config_init();
+    rbc_membrane m = rbc_membrane_init(28, 1.0e-6, 5e-11, 1.0); /* at rest as added */
+    rbc_rigid_config rc = rbc_rigid_config_init();
+    rbc_sim *s = NULL;
+    double x[28], y[28];
+    char msg[256];
+    int k;
+    c.fluid.length = 12e-6, c.fluid.height = 5e-6;
+    c.fluid.nx = 96, c.fluid.ny = 40;
+    c.fluid.scheme = scheme;
+    c.coupling = coupling;
+    rbc_fluid_config_set_shear_rate(&c.fluid, 2000.0);
+    c.fluid.body_force_x = 2e5;
+    c.contact_energy = 1e-14;
+    c.contact_range = 0.2e-6;
+    c.fluid.threads = threads;
+    c.fluid.parallel_for = pool ? par_for : NULL;
+    c.fluid.parallel_user = pool;
+    if (rbc_sim_create(&c, NULL, &s, msg, sizeof msg) != RBC_SUCCESS) {
+        CHECK(0, "create: %s", msg);
+        return NULL;
+    }
+    for (k = 0; k < 2; ++k) {
+        int i;
+        for (i = 0; i < 28; ++i)
+            x[i] = (3.0 + 4.0 * k) * 1e-6 + 1.0e-6 * cos(2 * RBC__PI * i / 28),
+            y[i] = (2.0 + 1.0 * k) * 1e-6 + 1.0e-6 * sin(2 * RBC__PI * i / 28);
+        if (rbc_sim_add_cell(s, &m, x, y, NULL) != RBC_SUCCESS) {
+            CHECK(0, "add cell %d: %s", k, rbc_sim_message(s));
+            rbc_sim_destroy(s);
+            return NULL;
+        }
+    }
+    rbc_rigid_disk(16, 10.5e-6, 2.5e-6, 0.7e-6, x, y);
+    if (rbc_sim_add_rigid(s, &rc, 16, x, y, NULL) != RBC_SUCCESS) {
+        CHECK(0, "add rigid: %s", rbc_sim_message(s));
+        rbc_sim_destroy(s);
+        return NULL;
+    }
+    return s;
+}
+
+static int par_steps(rbc_sim *s, int n)
+{
+    int k;
+    for (k = 0; k < n; ++k)
+        if (rbc_sim_step(s) != RBC_SUCCESS) {
+            CHECK(0, "step %d: %s", k, rbc_sim_message(s));
+            return 0;
+        }
+    return 1;
+}
+
+/* the fields and every body's nodes equal to the last bit */
+static int par_same(const rbc_sim *a, const rbc_sim *b)
+{
+    const rbc_fluid *fa = rbc_sim_fluid_const(a), *fb = rbc_sim_fluid_const(b);
+    const size_t nn = (size_t)(fa->ny + 1) * fa->nx * sizeof(double), nc = (size_t)fa->ncnode * sizeof(double);
+    int bi;
+    if (memcmp(fa->u, fb->u, nn) || memcmp(fa->v, fb->v, nn) || memcmp(fa->p, fb->p, nc)) return 0;
+    if (a->nbody != b->nbody) return 0;
+    for (bi = 0; bi < a->nbody; ++bi) {
+        const size_t n = (size_t)a->bodies[bi].n * sizeof(double);
+        if (memcmp(a->bodies[bi].x, b->bodies[bi].x, n) || memcmp(a->bodies[bi].y, b->bodies[bi].y, n)) return 0;
+    }
+    return 1;
+}
+
+static void par_compare(int scheme, int coupling, const char *what)
+{
+    static const int threads[] = {2, 3, 5};
+    rbc_sim *ref = par_sim(scheme, coupling, 1, NULL);
+    int t;
+    if (!ref || !par_steps(ref, 12)) {
+        rbc_sim_destroy(ref);
+        return;
+    }
+    for (t = 0; t < 3; ++t) {
+        int rev;
+        for (rev = 0; rev < 2; ++rev) {
+            par_pool pool = {0, 0};
+            rbc_sim *s;
+            pool.reverse = rev;
+            s = par_sim(scheme, coupling, threads[t], &pool);
+            if (!s) continue;
+            if (par_steps(s, 12)) {
+                const int same = par_same(ref, s);
+                NOTE("%s, %d tasks %s: %s after 12 steps (%d parallel_for calls)", what, threads[t],
+                     rev ? "in reverse on one thread" : "on threads", same ? "bit-identical" : "DIFFERENT", pool.calls);
+                CHECK(same, "%s with %d tasks differs from 1 task", what, threads[t]);
+                CHECK(pool.calls > 0, "the host's parallel_for was not called");
+            }
+            rbc_sim_destroy(s);
+        }
+    }
+    rbc_sim_destroy(ref);
+}
+
+static void test_parallel_lie(void) { par_compare(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, "Lie step"); }
+
+static void test_parallel_other_paths(void)
+{
+    par_compare(RBC_SCHEME_ORDER2, RBC_COUPLING_EXPLICIT, "order 2");
+    par_compare(RBC_SCHEME_LIE, RBC_COUPLING_SEMI_IMPLICIT, "semi-implicit coupling");
+}
+
+/* threads changed in the middle of a run (rbc_fluid_set_parallel, as after a
+   restart) give the same run; a bad count is refused and named */
+static void test_parallel_set(void)
+{
+    par_pool pool = {0, 0};
+    rbc_sim *a = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, 1, NULL);
+    rbc_sim *b = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, 1, NULL);
+    if (a && b && par_steps(a, 10) && par_steps(b, 5)) {
+        CHECK(rbc_fluid_set_parallel(rbc_sim_fluid(b), 3, par_for, &pool) == RBC_SUCCESS, "%s",
+              rbc_fluid_message(rbc_sim_fluid(b)));
+        if (par_steps(b, 5)) CHECK(par_same(a, b) && pool.calls > 0, "1 then 3 tasks differ from 1 task");
+        CHECK(rbc_fluid_set_parallel(rbc_sim_fluid(b), 0, NULL, NULL) == RBC_ERROR_INVALID_ARGUMENT &&
+                  strstr(rbc_fluid_message(rbc_sim_fluid(b)), "threads = 0") != NULL,
+              "threads = 0: %s", rbc_fluid_message(rbc_sim_fluid(b)));
+        CHECK(rbc_fluid_config_get(rbc_sim_fluid(b)).threads == 3, "the config keeps the threads");
+    }
+    rbc_sim_destroy(a);
+    rbc_sim_destroy(b);
+}
+
+#define PARALLEL_TESTS                                                                                      \
+    {"parallel: 1, 2, 3 and 5 tasks give bit-identical steps (Lie)", test_parallel_lie},                       \
+        {"parallel: bit-identical under order 2 and the semi-implicit coupling", test_parallel_other_paths}, \
+        {"parallel: threads set during a run, and refused when out of range", test_parallel_set},
