@@ -61,7 +61,7 @@ static rbc_sim *par_sim(int scheme, int coupling, int threads, par_pool *pool)
     c.fluid.nx = 96, c.fluid.ny = 40;
     c.fluid.scheme = scheme;
     c.coupling = coupling;
-    rbc_fluid_config_set_shear_rate(&c.fluid, 2000.0);
+    c.fluid.wall_speed_top = 0.01; /* shear 2000 1/s, fastest at the top: the last task's rows */
     c.fluid.body_force_x = 2e5;
     c.contact_energy = 1e-14;
     c.contact_range = 0.2e-6;
@@ -103,12 +103,14 @@ static int par_steps(rbc_sim *s, int n)
     return 1;
 }
 
-/* the fields and every body's nodes equal to the last bit */
+/* the fields, the step's statistics and every body's nodes equal to the last bit */
 static int par_same(const rbc_sim *a, const rbc_sim *b)
 {
     const rbc_fluid *fa = rbc_sim_fluid_const(a), *fb = rbc_sim_fluid_const(b);
     const size_t nn = (size_t)(fa->ny + 1) * fa->nx * sizeof(double), nc = (size_t)fa->ncnode * sizeof(double);
+    const rbc_fluid_stats sa = rbc_fluid_stats_get(fa), sb = rbc_fluid_stats_get(fb);
     int bi;
+    if (sa.max_speed != sb.max_speed || sa.cfl != sb.cfl || sa.advection_substeps != sb.advection_substeps) return 0;
     if (memcmp(fa->u, fb->u, nn) || memcmp(fa->v, fb->v, nn) || memcmp(fa->p, fb->p, nc)) return 0;
     if (a->nbody != b->nbody) return 0;
     for (bi = 0; bi < a->nbody; ++bi) {
