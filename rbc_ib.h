@@ -2495,37 +2495,40 @@ typedef struct rbc__advection_plan {
     rbc_fluid_stats stats;
 } rbc__advection_plan;
 
-/* The scan of the plan, node rows b0..b1-1, branch-free in 8 lanes (it
-   vectorizes): the largest |V|^2 into work[0], and into work[1] a sum of
-   x - x over V, |V|^2 and the force, exactly 0 unless one is NaN or Inf */
+/* The scan of the plan, node rows b0..b1-1, branch-free on the bits of
+   the doubles, so that it vectorizes: a double >= 0 orders as its bit
+   pattern, so the largest |V|^2 is an integer maximum (into work[0]); a
+   value is NaN or Inf when its exponent bits are all set (work[1] = 1
+   when one of V, |V|^2 or the force is). */
 typedef struct rbc__scan_job {
     int nx;
     const double *Vx, *Vy, *gx, *gy;
 } rbc__scan_job;
+typedef char rbc__ull_is_64_bits[sizeof(unsigned long long) == sizeof(double) ? 1 : -1];
 
 static void rbc__scan_rows(void *ctx, int b0, int b1, double *work)
 {
     const rbc__scan_job *d = (const rbc__scan_job *)ctx;
+    const unsigned long long expo = 0x7ff0000000000000ULL;
     const size_t k0 = (size_t)b0 * d->nx, k1 = (size_t)b1 * d->nx;
     const double *RBC__RESTRICT Vx = d->Vx, *RBC__RESTRICT Vy = d->Vy, *RBC__RESTRICT gx = d->gx,
                  *RBC__RESTRICT gy = d->gy;
-    double m[8] = {0, 0, 0, 0, 0, 0, 0, 0}, z[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    unsigned long long top = 0, bad = 0;
+    double m;
     size_t k;
-    int l;
-    for (k = k0; k + 8 <= k1; k += 8)
-        for (l = 0; l < 8; ++l) {
-            const double s = Vx[k + l] * Vx[k + l] + Vy[k + l] * Vy[k + l];
-            m[l] = s > m[l] ? s : m[l];
-            z[l] += (s - s) + (gx[k + l] - gx[k + l]) + (gy[k + l] - gy[k + l]);
-        }
-    for (; k < k1; ++k) {
+    RBC__IVDEP
+    for (k = k0; k < k1; ++k) {
         const double s = Vx[k] * Vx[k] + Vy[k] * Vy[k];
-        m[0] = s > m[0] ? s : m[0];
-        z[0] += (s - s) + (gx[k] - gx[k]) + (gy[k] - gy[k]);
+        unsigned long long bs, bx, by;
+        memcpy(&bs, &s, sizeof bs);
+        memcpy(&bx, &gx[k], sizeof bx);
+        memcpy(&by, &gy[k], sizeof by);
+        top = bs > top ? bs : top;
+        bad |= ((bs & expo) == expo) | ((bx & expo) == expo) | ((by & expo) == expo);
     }
-    for (l = 1; l < 8; ++l) m[0] = m[l] > m[0] ? m[l] : m[0], z[0] += z[l];
-    work[0] = m[0];
-    work[1] = z[0] == 0.0 ? 0.0 : 1.0;
+    memcpy(&m, &top, sizeof m);
+    work[0] = bad ? 0.0 : m;
+    work[1] = bad ? 1.0 : 0.0;
 }
 
 static int rbc__stage_advection_plan(rbc_fluid *f, const double *Vx, const double *Vy, const double *Fx,
@@ -2732,23 +2735,21 @@ RBC__INLINE void rbc__block_to_spec(const double *RBC__RESTRICT A, double *RBC__
 {
     const int JB = RBC__DIFF_BLOCK;
     int j, k;
+    /* k outer: A is read in order; reading it by columns (stride 2 JB
+       doubles) maps every column onto a few cache sets and thrashes L1 */
     if (jb == JB) {
-        for (j = 0; j < JB; ++j) {
-            double *RBC__RESTRICT zr = z + (size_t)2 * nx * j, *RBC__RESTRICT zi = zr + nx;
-            for (k = 0; k < nx; ++k) {
-                zr[k] = A[(size_t)2 * JB * k + j];
-                zi[k] = A[(size_t)2 * JB * k + JB + j];
+        for (k = 0; k < nx; ++k)
+            for (j = 0; j < JB; ++j) {
+                z[(size_t)2 * nx * j + k] = A[(size_t)2 * JB * k + j];
+                z[(size_t)2 * nx * j + nx + k] = A[(size_t)2 * JB * k + JB + j];
             }
-        }
         return;
     }
-    for (j = 0; j < jb; ++j) {
-        double *RBC__RESTRICT zr = z + (size_t)2 * nx * j, *RBC__RESTRICT zi = zr + nx;
-        for (k = 0; k < nx; ++k) {
-            zr[k] = A[(size_t)2 * JB * k + j];
-            zi[k] = A[(size_t)2 * JB * k + JB + j];
+    for (k = 0; k < nx; ++k)
+        for (j = 0; j < jb; ++j) {
+            z[(size_t)2 * nx * j + k] = A[(size_t)2 * JB * k + j];
+            z[(size_t)2 * nx * j + nx + k] = A[(size_t)2 * JB * k + JB + j];
         }
-    }
 }
 
 RBC__INLINE void rbc__spec_to_block(const double *RBC__RESTRICT z, double *RBC__RESTRICT A, int nx, int jb)
