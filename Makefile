@@ -19,7 +19,7 @@ B       := build
 BENCH_CFLAGS ?= -O3 -march=native
 OMP_FLAGS ?= -fopenmp -DRBC_IB_OPENMP
 
-.PHONY: test-sweep test-slurm all rheology mutate mutate-ci test test-ellipse test-begin test-tsan test-bad-input test-api-list test-links test-reference test-openblas test-io test-run-keys test-asan fuzz fuzz-replay validate paper demo bench deps compile-check cc-lines clean
+.PHONY: bench-baseline bench-table test-sweep test-slurm all rheology mutate mutate-ci test test-ellipse test-begin test-tsan test-bad-input test-api-list test-links test-reference test-openblas test-io test-run-keys test-asan fuzz fuzz-replay validate paper demo bench deps compile-check cc-lines clean
 
 all: $(B)/run_tests $(B)/fluid_channel $(B)/rbc_bench $(B)/rbc_run
 
@@ -276,12 +276,32 @@ bench: $(B)/rbc_bench
 	  else $(B)/rbc_bench fluid $$n 200 1; fi; \
 	done
 	@for c in 1 4 16; do $(B)/rbc_bench step 160 $$c 300; done
+	@$(B)/rbc_bench step 160 1 300 threads=2
+	@for n in 160 640; do for t in 1 2; do $(B)/rbc_bench scale $$n $$((48000 / n)) threads=$$t; done; done
 	@$(B)/rbc_bench step 160 1 300 order2
 	@$(B)/rbc_bench step 160 1 300 lambda=5
 	@$(B)/rbc_bench suspension 640 160 40 100
 	@$(B)/rbc_bench rigid 160 16 300
 	@$(B)/rbc_bench add_cell nodes=1000000
 	@$(B)/rbc_bench relax 0.55 7
+
+# the issue-15 starting point beside today's: the benchmark of BASELINE_REV
+# (its header and rbc_bench.c from git) and ours, interleaved in one run
+BASELINE_REV ?= 22f8085
+bench-baseline: $(B)/rbc_bench
+	@mkdir -p $(B)/baseline/tools
+	@git show $(BASELINE_REV):rbc_ib.h > $(B)/baseline/rbc_ib.h && git show $(BASELINE_REV):tools/rbc_bench.c > $(B)/baseline/tools/rbc_bench.c \
+	  && git show $(BASELINE_REV):tools/memcount.h > $(B)/baseline/tools/memcount.h \
+	  || { echo "bench-baseline: cannot read $(BASELINE_REV) from git (a clone with its history is needed)"; exit 1; }
+	@$(CC) -std=c99 $(BENCH_CFLAGS) -o $(B)/baseline/rbc_bench $(B)/baseline/tools/rbc_bench.c $(LIBS)
+	@for r in 1 2 3; do \
+	  echo "baseline $(BASELINE_REV): $$($(B)/baseline/rbc_bench step 160 1 300)"; \
+	  echo "now:               $$($(B)/rbc_bench step 160 1 300 threads=1)"; \
+	done
+
+# ms per step from 80^2 to 2560^2 on 1 and 2 threads against the lower bound (README "Speed")
+bench-table: $(B)/rbc_bench
+	@bash tools/scale_table.sh $(B)/rbc_bench
 
 clean:
 	rm -rf $(B) out

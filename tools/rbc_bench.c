@@ -7,6 +7,8 @@
            rbc_bench add_cell [nodes=N]
            rbc_bench suspension NX NY CELLS [steps]
            rbc_bench rigid N [BODIES] [steps]
+           rbc_bench scale N [steps]
+           any of them with threads=T last (OpenMP: make builds it with RBC_IB_OPENMP)
        N      cells per side of the paper's 20 x 20 um box (h = 20 um / N)
        steps  fluid steps timed (median reported), default 200
        ref    1: also time the banded reference solver (same run), 0: skip
@@ -19,6 +21,10 @@
              (with order2: scheme=order2 ... lie_ms=<the Lie step, same run> ratio=<ms/lie_ms>)
              (with lambda=L: lambda=L ms=<the fast viscous path> lambda1_ms=<the same cells at
              lambda = 1> ratio=<ms/lambda1_ms> pcg_ms=<the reference PCG path> pcg_iterations=<mean>)
+       bench scale n=N threads=T ms=<median ms per fluid step> min_ms=<fastest> ns_per_NlogN=<ms/(N log2 N),
+             N = n^2, in ns> mflop=<the step's arithmetic> gflops=<achieved> peak_gflops=<this machine's
+             FMA peak on T threads> gbs=<its triad bandwidth over the step's working set> bound_ms=<the
+             larger of mflop/peak and the least traffic/bandwidth> ratio=<ms/bound_ms>
        bench relax s_star=S ms=<median ms of rbc_relax, RBC_RELAX_MINIMIZE, over runs (7)> min_ms=<the fastest>
              hausdorff_r0=<distance to the dynamics' shape, long axes aligned, / r0:
              rbc_curve_distance; polygon_r0= the same as polygons>
@@ -86,6 +92,7 @@ static int time_steps(rbc_fluid *f, int steps, double *median, double *fastest)
 }
 
 static int bench_threads = 1; /* threads=T on the command line: every fluid's tasks */
+static double last_fastest;   /* the fastest step of the last time_sim */
 
 static rbc_fluid_config box(int n, rbc_solver solver)
 {
@@ -147,7 +154,7 @@ static int bench_rigid(int n, int ncell, int steps)
 static int bench_cells(int n, int ncell, int steps, int order2)
 {
     rbc_relax_config rc = rbc_relax_config_init(0.55);
-    double x[76], y[76], ms[3] = {1e300, 1e300, 1e300}, t;
+    double x[76], y[76], ms[3] = {1e300, 1e300, 1e300}, t, fastest = 1e300;
     char msg[512];
     int pass;
     if (rbc_relax(&rc, x, y, NULL, NULL, 0, NULL, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
@@ -157,13 +164,14 @@ static int bench_cells(int n, int ncell, int steps, int order2)
                              RBC_VISCOUS_FAST, 0, x, y, &t, NULL))
             return 1;
         if (t < ms[kind]) ms[kind] = t;
+        if (kind == 1 && last_fastest < fastest) fastest = last_fastest;
     }
     if (order2)
         printf("bench step scheme=order2 n=%d cells=%d ms=%.4f lie_ms=%.4f ratio=%.2f\n", n, ncell, ms[2], ms[1],
                ms[2] / ms[1]);
     else
-        printf("bench step n=%d cells=%d ms=%.4f fluid_ms=%.4f overhead_pct=%.1f\n", n, ncell, ms[1], ms[0],
-               100.0 * (ms[1] - ms[0]) / ms[0]);
+        printf("bench step n=%d cells=%d threads=%d ms=%.4f min_ms=%.4f fluid_ms=%.4f overhead_pct=%.1f\n", n, ncell,
+               bench_threads, ms[1], fastest, ms[0], 100.0 * (ms[1] - ms[0]) / ms[0]);
     return 0;
 }
 
@@ -182,6 +190,7 @@ static int time_sim(rbc_sim *s, int steps, double *t, double *out, double *its)
     }
     qsort(t, (size_t)steps, sizeof(double), cmp_double);
     *out = t[steps / 2];
+    last_fastest = t[0];
     return 0;
 }
 
@@ -332,6 +341,88 @@ static int bench_suspension(int nx, int ny, int ncell, int steps)
     return 0;
 }
 
+/* The machine's rates on `threads` threads, measured here: the peak of
+   independent fused multiply-adds (2 flops each, 32 chains a thread) and
+   the bandwidth of a triad a = b + s c over arrays of `doubles` doubles in
+   all (STREAM's count: 24 bytes an element) */
+static double peak_gflops(int threads)
+{
+    const long reps = 2000000;
+    double t0, sum = 0;
+    int th;
+    t0 = now_ms();
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(threads) reduction(+ : sum)
+#endif
+    for (th = 0; th < threads; ++th) {
+        double acc[32];
+        long r;
+        int l;
+        for (l = 0; l < 32; ++l) acc[l] = 1.0 + 1e-3 * l + th;
+        for (r = 0; r < reps; ++r)
+            for (l = 0; l < 32; ++l) acc[l] = fma(acc[l], 0.9999999, 1e-7);
+        for (l = 0; l < 32; ++l) sum += acc[l];
+    }
+    t0 = now_ms() - t0;
+    if (sum == 42.0) printf("?\n"); /* keeps the loop */
+    return 2.0 * 32 * reps * threads / (t0 * 1e6);
+}
+
+static double triad_gbs(int threads, size_t doubles)
+{
+    const size_t n = doubles / 3 + 1;
+    double *a = (double *)malloc(3 * n * sizeof(double)), *b, *c, t0, best = 1e300;
+    int rep, reps;
+    long i;
+    if (!a) return 0;
+    b = a + n, c = b + n;
+    for (i = 0; i < (long)(3 * n); ++i) a[i] = 1.0 + 1e-9 * i;
+    reps = (int)(2e8 / (24.0 * n)) + 3;
+    for (rep = 0; rep < reps; ++rep) {
+        t0 = now_ms();
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(threads) schedule(static)
+#endif
+        for (i = 0; i < (long)n; ++i) a[i] = b[i] + 0.5 * c[i];
+        t0 = now_ms() - t0;
+        if (t0 < best) best = t0;
+    }
+    free(a);
+    return 24.0 * n / (best * 1e6);
+}
+
+/* The fluid step of the n x n box on bench_threads threads against a lower
+   bound: the larger of its arithmetic at the measured peak and its least
+   memory traffic at the measured bandwidth. The arithmetic, counted from
+   the code: 187 flops a fine cell for the advection's element kernel and
+   gather (one sub-step here), 68 a node for the rest (right sides, band
+   sweeps, divergence, gradient, update, scan), and 5 N log2 N a complex
+   FFT of N points: two of n points on n - 1 rows (diffusion) and two of
+   n/2 points on n/2 + 1 rows (pressure): 8.8 MFLOP at n = 160. The least
+   traffic: 10 doubles a node (u, v and the force read, u, v and u' written,
+   the pressure). */
+static int bench_scale(int n, int steps)
+{
+    rbc_fluid_config c = box(n, RBC_SOLVER_FFT);
+    rbc_fluid *f;
+    char msg[512];
+    const double nodes = (double)n * n, lg = log2((double)n);
+    const double flops = 255.0 * nodes + 2 * 5.0 * n * lg * (n - 1) + 2 * 5.0 * (n / 2) * (lg - 1) * (n / 2 + 1);
+    const double bytes = 80.0 * nodes;
+    double ms, fastest, peak, gbs, bound;
+    if (rbc_fluid_create(&c, NULL, &f, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
+    if (time_steps(f, steps, &ms, &fastest)) return 1;
+    rbc_fluid_destroy(f);
+    peak = peak_gflops(bench_threads);
+    gbs = triad_gbs(bench_threads, (size_t)(10 * nodes));
+    bound = 1e3 * (flops / (peak * 1e9) > bytes / (gbs * 1e9) ? flops / (peak * 1e9) : bytes / (gbs * 1e9));
+    printf("bench scale n=%d threads=%d ms=%.4f min_ms=%.4f ns_per_NlogN=%.3f mflop=%.2f gflops=%.1f peak_gflops=%.1f "
+           "gbs=%.1f bound_ms=%.4f ratio=%.2f\n",
+           n, bench_threads, ms, fastest, 1e6 * ms / (nodes * log2(nodes)), flops * 1e-6, flops / (ms * 1e6), peak, gbs,
+           bound, ms / bound);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     int n, steps = 200, ref = 1;
@@ -351,6 +442,8 @@ int main(int argc, char **argv)
         return bench_rigid(atoi(argv[2]), argc > 3 ? atoi(argv[3]) : 16, argc > 4 ? atoi(argv[4]) : 300);
     if (argc >= 5 && strcmp(argv[1], "suspension") == 0)
         return bench_suspension(atoi(argv[2]), atoi(argv[3]), atoi(argv[4]), argc > 5 ? atoi(argv[5]) : 100);
+    if (argc >= 3 && strcmp(argv[1], "scale") == 0)
+        return bench_scale(atoi(argv[2]), argc > 3 ? atoi(argv[3]) : 100);
     if (argc >= 2 && strcmp(argv[1], "relax") == 0)
         return bench_relax(argc > 2 ? atof(argv[2]) : 0.55, argc > 3 ? atoi(argv[3]) : 7);
     if (argc >= 2 && strcmp(argv[1], "add_cell") == 0)
@@ -358,7 +451,7 @@ int main(int argc, char **argv)
                               : argc > 2                                  ? atol(argv[2])
                                                                           : 1000000L);
     if (argc < 3 || strcmp(argv[1], "fluid") != 0) {
-        fprintf(stderr, "usage: %s fluid N [steps] [ref] | step N CELLS [steps] [lie|order2|lambda=L] | relax [s_star] [runs] | add_cell [nodes=N] | suspension NX NY CELLS [steps] | rigid N [BODIES] [steps]\n",
+        fprintf(stderr, "usage: %s fluid N [steps] [ref] | step N CELLS [steps] [lie|order2|lambda=L] | relax [s_star] [runs] | add_cell [nodes=N] | suspension NX NY CELLS [steps] | rigid N [BODIES] [steps] | scale N [steps], each with [threads=T] last\n",
                 argv[0]);
         return 2;
     }
