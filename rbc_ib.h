@@ -6833,21 +6833,15 @@ static int rbc__body_forces(rbc__body *b, int index, long step, char *msg, size_
     return rc;
 }
 
-/* (11), (12) and the kind's forces (20) into the body's proposal, with the
-   checks: a node at a wall or not finite, the kind's own (a fold), and
-   every check_every steps the full one (a crossing) */
-static int rbc__body_move(rbc_sim *s, rbc__body *b, int index, const rbc__lie_view *v, const rbc__ibw *wts);
-static int rbc__body_propose(rbc_sim *s, rbc__body *b, int index, const rbc__lie_view *v)
-{
-    return rbc__body_move(s, b, index, v, b->spread ? b->w : NULL);
-}
-
 /* X_new = X + dt U, U = view.up interpolated with the weights wts (NULL:
-   those at X), into the proposal; the forces there and the checks */
-static int rbc__body_move(rbc_sim *s, rbc__body *b, int index, const rbc__lie_view *v, const rbc__ibw *wts)
+   those at X), into the proposal; the forces there (20) and the checks
+   that need no allocation: a node at a wall or not finite, the kind's own
+   (a fold). The message goes to msg. */
+static int rbc__body_move_forces(rbc__body *b, int index, const rbc__lie_view *v, const rbc__ibw *wts, char *msg,
+                                 size_t msg_size)
 {
     const double dt = v->dt, H = v->grid.height;
-    int i, rc;
+    int i;
     for (i = 0; i < b->n; ++i) {
         rbc__ibw w;
         const rbc__ibw *wp = wts ? &wts[i] : &w;
@@ -6856,16 +6850,68 @@ static int rbc__body_move(rbc_sim *s, rbc__body *b, int index, const rbc__lie_vi
         b->xn[i] = b->x[i] + dt * b->uxn[i];                                /* (12) */
         b->yn[i] = b->y[i] + dt * b->uyn[i];
         if (!(b->yn[i] > 0 && b->yn[i] < H) || !rbc__isfinite(b->xn[i])) {
-            rbc__format(s->msg, sizeof s->msg,
+            rbc__format(msg, msg_size,
                         "step %ld: node %d of cell %d would move to (%g, %g) m, at or past a wall (0 < y < %g m)",
                         v->step, i, index, b->xn[i], b->yn[i], H);
             return RBC_ERROR_NODE_AT_WALL;
         }
     }
-    if ((rc = rbc__body_forces(b, index, v->step, s->msg, sizeof s->msg)) != RBC_SUCCESS) return rc;
+    return rbc__body_forces(b, index, v->step, msg, msg_size);
+}
+
+/* Every body's (11), (12) and forces (20), with the weights of `which`
+   (0: those kept at X^n when spread, else at X; 1: the midpoint's wmid),
+   in parallel over the bodies (>>parallel): each task takes a range of
+   bodies in order and stops at its first failure, with the code, the body
+   and the message in its work slice. Then, in body order, every
+   check_every steps the full check (a crossing; it allocates, so it runs
+   here): the first failure in body order is the one reported, as one
+   body after the other would report it. */
+typedef struct rbc__move_job {
+    rbc_sim *s;
+    const rbc__lie_view *v;
+    int which;
+} rbc__move_job;
+#define RBC__MOVE_MSG 512
+
+static void rbc__move_bodies(void *ctx, int b0, int b1, double *work)
+{
+    const rbc__move_job *j = (const rbc__move_job *)ctx;
+    int bi;
+    for (bi = b0; bi < b1; ++bi) {
+        rbc__body *b = &j->s->bodies[bi];
+        const rbc__ibw *wts = j->which ? b->wmid : (b->spread ? b->w : NULL);
+        const int rc = rbc__body_move_forces(b, bi, j->v, wts, (char *)(work + 2), RBC__MOVE_MSG);
+        if (rc != RBC_SUCCESS) {
+            work[0] = rc, work[1] = bi;
+            return;
+        }
+    }
+}
+
+static int rbc__sim_move_all(rbc_sim *s, const rbc__lie_view *v, int which)
+{
+    rbc_fluid *f = s->fluid;
+    const size_t wl = RBC__TASK_WORK(f->nx);
+    rbc__move_job job;
+    int t, bi, first = s->nbody, rc = RBC_SUCCESS;
+    job.s = s, job.v = v, job.which = which;
+    for (t = 0; t < f->ntask; ++t) f->task_work[wl * (size_t)t] = 0.0;
+    rbc__parallel(f, s->nbody, rbc__move_bodies, &job);
+    for (t = 0; t < f->ntask && first == s->nbody; ++t) {
+        const double *w = f->task_work + wl * (size_t)t;
+        if (w[0] != 0.0) {
+            first = (int)w[1], rc = (int)w[0];
+            rbc__format(s->msg, sizeof s->msg, "%s", (const char *)(w + 2));
+        }
+    }
     if (s->cfg.check_every > 0 && v->step % s->cfg.check_every == 0)
-        return b->kind->check(b, &s->mem, index, v->step, s->msg, sizeof s->msg);
-    return RBC_SUCCESS;
+        for (bi = 0; bi < first; ++bi) {
+            rbc__body *b = &s->bodies[bi];
+            const int crc = b->kind->check(b, &s->mem, bi, v->step, s->msg, sizeof s->msg);
+            if (crc != RBC_SUCCESS) return crc;
+        }
+    return rc;
 }
 
 /* the proposal becomes the state; (8) spreads the forces at the new nodes */
@@ -6921,8 +6967,7 @@ static int rbc__sim_ib_hook(void *ctx, const rbc__lie_view *v)
 {
     rbc_sim *s = (rbc_sim *)ctx;
     int bi, i, rc;
-    for (bi = 0; bi < s->nbody; ++bi)
-        if ((rc = rbc__body_propose(s, &s->bodies[bi], bi, v)) != RBC_SUCCESS) return rc;
+    if ((rc = rbc__sim_move_all(s, v, 0)) != RBC_SUCCESS) return rc;
     if (s->cfg.contact_energy > 0 && (rc = rbc__sim_contact(s)) != RBC_SUCCESS) return rc;
     for (bi = 0; bi < s->nbody; ++bi) {
         const rbc__body *b = &s->bodies[bi];
@@ -6973,8 +7018,7 @@ static int rbc__sim_predict_hook(void *ctx, const rbc__lie_view *v)
 {
     rbc_sim *s = (rbc_sim *)ctx;
     int bi, i, rc;
-    for (bi = 0; bi < s->nbody; ++bi)
-        if ((rc = rbc__body_propose(s, &s->bodies[bi], bi, v)) != RBC_SUCCESS) return rc;
+    if ((rc = rbc__sim_move_all(s, v, 0)) != RBC_SUCCESS) return rc;
     if (s->cfg.contact_energy > 0 && (rc = rbc__sim_contact(s)) != RBC_SUCCESS) return rc;
     for (bi = 0; bi < s->nbody; ++bi) {
         rbc__body *b = &s->bodies[bi];
@@ -6993,8 +7037,7 @@ static int rbc__sim_correct_hook(void *ctx, const rbc__lie_view *v)
 {
     rbc_sim *s = (rbc_sim *)ctx;
     int bi, i, rc;
-    for (bi = 0; bi < s->nbody; ++bi)
-        if ((rc = rbc__body_move(s, &s->bodies[bi], bi, v, s->bodies[bi].wmid)) != RBC_SUCCESS) return rc;
+    if ((rc = rbc__sim_move_all(s, v, 1)) != RBC_SUCCESS) return rc;
     if (s->cfg.contact_energy > 0 && (rc = rbc__sim_contact(s)) != RBC_SUCCESS) return rc;
     for (bi = 0; bi < s->nbody; ++bi) {
         rbc__body *b = &s->bodies[bi];

@@ -178,7 +178,37 @@ static void test_parallel_set(void)
     rbc_sim_destroy(b);
 }
 
+/* a failing step reports the same first failure on any number of tasks:
+   cells 0 and 1 are driven hard toward the bottom wall, and the flow they
+   make tears the rigid disk off its shape (the bodies' moves and forces
+   run in parallel, one task each on 3 tasks); the code and the message
+   are those of the first body that fails in body order, as one body
+   after the other would report them */
+static void test_parallel_failure(void)
+{
+    char first[2][512];
+    int rc[2] = {0, 0}, run;
+    for (run = 0; run < 2; ++run) {
+        par_pool pool = {0, 0};
+        rbc_sim *s = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, run ? 3 : 1, run ? &pool : NULL);
+        int k;
+        first[run][0] = 0;
+        if (!s) return;
+        rbc_sim_body_set_force(s, 0, 0, -1e-2);
+        rbc_sim_body_set_force(s, 1, 0, -1e-2);
+        for (k = 0; k < 200 && (rc[run] = rbc_sim_step(s)) == RBC_SUCCESS; ++k) {
+        }
+        snprintf(first[run], sizeof first[run], "%s", rbc_sim_message(s));
+        rbc_sim_destroy(s);
+    }
+    NOTE("1 task: %s: %s", rbc_result_string(rc[0]), first[0]);
+    CHECK(rc[0] != RBC_SUCCESS, "the driven cells did not make the step fail");
+    CHECK(rc[0] == rc[1] && strcmp(first[0], first[1]) == 0, "3 tasks reported %s: %s", rbc_result_string(rc[1]),
+          first[1]);
+}
+
 #define PARALLEL_TESTS                                                                                      \
     {"parallel: 1, 2, 3 and 5 tasks give bit-identical steps (Lie)", test_parallel_lie},                       \
         {"parallel: bit-identical under order 2 and the semi-implicit coupling", test_parallel_other_paths}, \
-        {"parallel: threads set during a run, and refused when out of range", test_parallel_set},
+        {"parallel: threads set during a run, and refused when out of range", test_parallel_set},         \
+        {"parallel: a failing step reports the same first failure on 1 and 3 tasks", test_parallel_failure},
