@@ -1598,6 +1598,9 @@ struct rbc_fluid {
     size_t proj_ustride; /* ncy * (ncx/2 + 1)                                      */
     double *diff_d, *diff_e; /* dpttrf factors, modes 0..nx/2                       */
     double *diff_invd;  /* 1/d laid out [j][k] for all nx modes (e_j = -mu/d_j)  */
+    int diff_jb;        /* rows per FFT block: RBC__DIFF_BLOCK, half of it when
+                           nx > RBC__DIFF_WIDE, a quarter when nx > twice that
+                           (a block's two buffers, 64 jb nx bytes, stay in L2) */
     /* reference solver */
     double *ref_proj_ab, *ref_diff_ab, *ref_rhs;
     int ref_proj_kd, ref_diff_kd;
@@ -1629,6 +1632,7 @@ static int rbc__fail(rbc_fluid *f, int code, const char *fmt, ...)
    library's OpenMP one (RBC_IB_OPENMP), or, without either, the calling
    thread runs them in order. The library keeps no thread of its own. */
 #define RBC__DIFF_BLOCK 16 /* rows per diffusion FFT block (>>diffusion) */
+#define RBC__DIFF_WIDE 640 /* wider grids: blocks of RBC__DIFF_BLOCK / 2 rows, / 4 above twice it */
 #define RBC__MODE_BLOCK 16 /* Fourier modes per group of the sweeps (>>diffusion, >>projection) */
 #define RBC__TASK_WORK(nx) ((size_t)4 * RBC__DIFF_BLOCK * (size_t)(nx))
 #define RBC__MAX_THREADS 256
@@ -2729,11 +2733,11 @@ static void rbc__ldl_backward(int m, int nk, int kn, double mu, double *RBC__RES
     }
 }
 
-/* block copies; JB rows (the full-block case has a constant trip count, so
-   the transposes compile to vector permutes) */
-RBC__INLINE void rbc__block_to_spec(const double *RBC__RESTRICT A, double *RBC__RESTRICT z, int nx, int jb)
+/* block copies; JB rows a block, jb of them in use (inlined with a
+   constant JB, the full-block case has a constant trip count, so the
+   transposes compile to vector permutes) */
+RBC__INLINE void rbc__block_to_spec(const double *RBC__RESTRICT A, double *RBC__RESTRICT z, int nx, int jb, int JB)
 {
-    const int JB = RBC__DIFF_BLOCK;
     int j, k;
     /* k outer: A is read in order; reading it by columns (stride 2 JB
        doubles) maps every column onto a few cache sets and thrashes L1 */
@@ -2752,9 +2756,8 @@ RBC__INLINE void rbc__block_to_spec(const double *RBC__RESTRICT A, double *RBC__
         }
 }
 
-RBC__INLINE void rbc__spec_to_block(const double *RBC__RESTRICT z, double *RBC__RESTRICT A, int nx, int jb)
+RBC__INLINE void rbc__spec_to_block(const double *RBC__RESTRICT z, double *RBC__RESTRICT A, int nx, int jb, int JB)
 {
-    const int JB = RBC__DIFF_BLOCK;
     int j, k;
     if (jb == JB) {
         for (k = 0; k < nx; ++k)
@@ -2778,12 +2781,12 @@ typedef struct rbc__diff_job {
     double alpha, mu, h2, on, gxb, gyb;
 } rbc__diff_job;
 
-/* row blocks b0..b1-1: the right side, the forward FFT, into the spectrum */
-static void rbc__diff_fwd_blocks(void *ctx, int b0, int b1, double *work)
+/* row blocks b0..b1-1 of JB rows: the right side, the forward FFT, into
+   the spectrum */
+RBC__INLINE void rbc__diff_fwd_impl(const rbc__diff_job *d, int b0, int b1, double *work, const int JB)
 {
-    const rbc__diff_job *d = (const rbc__diff_job *)ctx;
     const rbc_fluid *f = d->f;
-    const int nx = f->nx, ny = f->ny, m = ny - 1, JB = RBC__DIFF_BLOCK;
+    const int nx = f->nx, ny = f->ny, m = ny - 1;
     const double alpha = d->alpha, h2 = d->h2, gyb = d->gyb;
     const double *su = d->su, *sv = d->sv, *fx = d->fx, *fy = d->fy;
     double *A = work, *Bs = work + (size_t)2 * JB * nx; /* block and its scratch */
@@ -2816,8 +2819,17 @@ static void rbc__diff_fwd_blocks(void *ctx, int b0, int b1, double *work)
                 }
             }
         }
-        rbc__block_to_spec(rbc__fft_run_pp(&f->fft_fine, A, Bs, jb, JB, 0), f->zbuf[0] + (size_t)2 * nx * j0, nx, jb);
+        rbc__block_to_spec(rbc__fft_run_pp(&f->fft_fine, A, Bs, jb, JB, 0), f->zbuf[0] + (size_t)2 * nx * j0, nx, jb,
+                           JB);
     }
+}
+
+static void rbc__diff_fwd_blocks(void *ctx, int b0, int b1, double *work)
+{
+    const rbc__diff_job *d = (const rbc__diff_job *)ctx;
+    if (d->f->diff_jb == RBC__DIFF_BLOCK) rbc__diff_fwd_impl(d, b0, b1, work, RBC__DIFF_BLOCK);
+    else if (d->f->diff_jb == RBC__DIFF_BLOCK / 2) rbc__diff_fwd_impl(d, b0, b1, work, RBC__DIFF_BLOCK / 2);
+    else rbc__diff_fwd_impl(d, b0, b1, work, RBC__DIFF_BLOCK / 4);
 }
 
 /* mode groups c0..c1-1: both sweeps over every row */
@@ -2834,12 +2846,11 @@ static void rbc__diff_sweep_blocks(void *ctx, int c0, int c1, double *work)
     }
 }
 
-/* row blocks b0..b1-1: from the spectrum, the inverse FFT, out */
-static void rbc__diff_inv_blocks(void *ctx, int b0, int b1, double *work)
+/* row blocks b0..b1-1 of JB rows: from the spectrum, the inverse FFT, out */
+RBC__INLINE void rbc__diff_inv_impl(const rbc__diff_job *d, int b0, int b1, double *work, const int JB)
 {
-    const rbc__diff_job *d = (const rbc__diff_job *)ctx;
     const rbc_fluid *f = d->f;
-    const int nx = f->nx, m = f->ny - 1, JB = RBC__DIFF_BLOCK;
+    const int nx = f->nx, m = f->ny - 1;
     const double inv = 1.0 / nx;
     double *A = work, *Bs = work + (size_t)2 * JB * nx;
     int i, j, b;
@@ -2847,7 +2858,7 @@ static void rbc__diff_inv_blocks(void *ctx, int b0, int b1, double *work)
         const int j0 = b * JB, jb = m - j0 < JB ? m - j0 : JB;
         const double *RBC__RESTRICT X;
         double *RBC__RESTRICT u = d->ou + (size_t)(j0 + 1) * nx, *RBC__RESTRICT v = d->ov + (size_t)(j0 + 1) * nx;
-        rbc__spec_to_block(f->zbuf[0] + (size_t)2 * nx * j0, A, nx, jb);
+        rbc__spec_to_block(f->zbuf[0] + (size_t)2 * nx * j0, A, nx, jb, JB);
         X = rbc__fft_run_pp(&f->fft_fine, A, Bs, jb, JB, 1); /* ends in A or in its scratch Bs */
         if (jb == JB) {
             for (i = 0; i < nx; ++i)
@@ -2865,11 +2876,19 @@ static void rbc__diff_inv_blocks(void *ctx, int b0, int b1, double *work)
     }
 }
 
+static void rbc__diff_inv_blocks(void *ctx, int b0, int b1, double *work)
+{
+    const rbc__diff_job *d = (const rbc__diff_job *)ctx;
+    if (d->f->diff_jb == RBC__DIFF_BLOCK) rbc__diff_inv_impl(d, b0, b1, work, RBC__DIFF_BLOCK);
+    else if (d->f->diff_jb == RBC__DIFF_BLOCK / 2) rbc__diff_inv_impl(d, b0, b1, work, RBC__DIFF_BLOCK / 2);
+    else rbc__diff_inv_impl(d, b0, b1, work, RBC__DIFF_BLOCK / 4);
+}
+
 static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy,
                                 double *ou, double *ov)
 {
     const int m = f->ny - 1, homog = su == NULL;
-    const int nblock = (m + RBC__DIFF_BLOCK - 1) / RBC__DIFF_BLOCK;
+    const int nblock = (m + f->diff_jb - 1) / f->diff_jb;
     const int ngroup = (f->nx + RBC__MODE_BLOCK - 1) / RBC__MODE_BLOCK;
     rbc__diff_job d;
     d.f = f;
@@ -3846,6 +3865,9 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
     f->ncnode = f->ncy * f->ncx;
     f->h = cfg->length / cfg->nx;
     f->dt_diff = cfg->scheme == RBC_SCHEME_ORDER2 ? 0.5 * cfg->dt : cfg->dt;
+    f->diff_jb = cfg->nx > 2 * RBC__DIFF_WIDE ? RBC__DIFF_BLOCK / 4
+                 : cfg->nx > RBC__DIFF_WIDE   ? RBC__DIFF_BLOCK / 2
+                                              : RBC__DIFF_BLOCK;
     f->o2_start = RBC__O2_START;
     rc = RBC_ERROR_OUT_OF_MEMORY;
 #define RBC__ALLOC(ptr, count)                                   \
