@@ -11,7 +11,8 @@
 # from the last one's final checkpoint, so raising T_END extends the runs
 # already made and a run stopped part way loses at most one segment.
 # rheology.csv is the segments' rows joined in time (OUT/<name>.csv); the
-# profiles come from the segments after T_END/2. Two runs at a time (JOBS=n),
+# profiles come from the segments after T_END/2. The segments run level by
+# level through tools/rbc_sweep (GNU parallel); two runs at a time (JOBS=n),
 # kept when done (SKIP_RUNS=1: no runs, the analysis of the segments made
 # so far); prints the VALIDATION.md section and writes
 # FIGURES/rheology_*.png (gnuplot). About 70 min on 2 cores here for
@@ -26,36 +27,11 @@ mkdir -p "$O" "$F"
 WIDTHS=${WIDTHS:-"40 20 10"}   # a smaller set for a trial: WIDTHS=10 HCTS="0.3" T_END=0.002
 HCTS=${HCTS:-"0.45 0.3 0.2 0.1"}
 T_END=${T_END:-0.05}
-T0=$(awk -v t=$T_END 'BEGIN { print (t < 0.05 ? t : 0.05) }')
+T0=${T0:-$(awk -v t=$T_END 'BEGIN { print (t < 0.05 ? t : 0.05) }')} # a trial: T0=2e-4 SEG=2e-4 T_END=6e-4
 SEG=${SEG:-0.025}
 TAVG=$(awk -v t=$T_END 'BEGIN { print t / 2 }')
 # the segments' end times after the first: T0 + SEG, T0 + 2 SEG, ..., T_END
 ends=$(awk -v a=$T0 -v s=$SEG -v t=$T_END 'BEGIN { for (k = 1; a + k * s < t - 1e-9; k++) printf "%.6g ", a + k * s; if (t > a + 1e-9) printf "%.6g", t }')
-# chain NAME KEY=VALUE...: the first segment (the case's keys) and its extensions, one
-# after the other; a segment is done when OUT/<seg>/done exists and skipped then
-chain() {
-  local name=$1 prev d k=0 te; shift
-  d=$O/$name
-  # a first segment made without checkpoints cannot be extended: made again
-  [ -s "$d/done" ] && [ ! -s "$d/checkpoint.ckp" ] && [ -n "$ends" ] && rm -f "$d/done"
-  if [ ! -s "$d/done" ]; then
-    echo "rheology: $name 0 - $T0 s" >&2
-    "$run" "$@" t_end=$T0 t_avg_start=$TAVG every=500 checkpoint_every=5000 vtk=0 png=0 png_width=1200 out="$d" > "$d.log" 2>&1 \
-      && echo ok > "$d/done" || { echo "rheology: $name FAILED (see $d.log)" >&2; return 1; }
-  fi
-  prev=$d
-  for te in $ends; do
-    k=$((k + 1)); d=$O/$name.s$k
-    if [ ! -s "$d/done" ]; then
-      echo "rheology: $name to $te s (segment $k)" >&2
-      "$run" restart="$prev/checkpoint.ckp" case=suspension t_end=$te t_avg_start=$TAVG every=500 checkpoint_every=5000 \
-        vtk=0 png=0 png_width=1200 out="$d" > "$d.log" 2>&1 && echo ok > "$d/done" \
-        || { echo "rheology: $name segment $k FAILED (see $d.log)" >&2; return 1; }
-    fi
-    prev=$d
-  done
-  echo ok > "$O/$name.done"
-}
 names=()
 args=()
 for w in $WIDTHS; do
@@ -71,15 +47,38 @@ for w in ${NOCONTACT_WIDTHS:-10 20}; do
   dpdx=$(awk -v w=$w 'BEGIN { printf "%.6g", 2 * 1.2e-3 * 1000 / (w * 1e-6) }')
   names+=("nc_${w}_0.45"); args+=("case=suspension width=$L height=$H hct=0.45 dpdx=$dpdx contact_energy=0")
 done
-running=0
-for i in "${!names[@]}"; do
-  [ "${SKIP_RUNS:-0}" = 1 ] && break # SKIP_RUNS=1: the analysis of the segments made so far
-  rm -f "$O/${names[$i]}.done"
-  chain "${names[$i]}" ${args[$i]} &
-  running=$((running + 1))
-  if [ $running -ge "${JOBS:-2}" ]; then wait -n; running=$((running - 1)); fi
-done
-wait
+# The segments by levels, each level one sweep of tools/rbc_sweep (GNU
+# parallel, JOBS at a time; tools/jobs.sh): level 0 every chain's first
+# segment OUT/<name>/ (the case's keys), level k its k-th extension
+# OUT/<name>.sk/, restarted from the segment before, for the chains whose
+# segment before is done. A segment is done when OUT/<seg>/done exists, and
+# skipped then; one that failed or was stopped part way is made again.
+. "$top/tools/jobs.sh"
+seg_keys="t_avg_start=$TAVG every=500 checkpoint_every=5000 vtk=0 png=0 png_width=1200"
+if [ "${SKIP_RUNS:-0}" != 1 ]; then # SKIP_RUNS=1: the analysis of the segments made so far
+  level=()
+  for i in "${!names[@]}"; do
+    d=$O/${names[$i]}
+    rm -f "$O/${names[$i]}.done"
+    # a first segment made without checkpoints cannot be extended: made again
+    [ -s "$d/done" ] && [ ! -s "$d/checkpoint.ckp" ] && [ -n "$ends" ] && rm -f "$d/done"
+    level+=("${names[$i]} ${args[$i]} t_end=$T0 $seg_keys")
+  done
+  run_jobs rheology "$run" "$O" "${level[@]}"
+  k=0
+  for te in $ends; do
+    k=$((k + 1)); level=()
+    for name in "${names[@]}"; do
+      prev=$O/$name; [ $k -gt 1 ] && prev=$O/$name.s$((k - 1))
+      [ -s "$prev/done" ] && level+=("$name.s$k restart=$prev/checkpoint.ckp case=suspension t_end=$te $seg_keys")
+    done
+    [ ${#level[@]} -gt 0 ] && run_jobs rheology "$run" "$O" "${level[@]}"
+  done
+  for name in "${names[@]}"; do
+    last=$O/$name; [ $k -gt 0 ] && last=$O/$name.s$k
+    [ -s "$last/done" ] && echo ok > "$O/$name.done"
+  done
+fi
 # a run's rows over time (the segments joined: each up to the next one's start)
 # in OUT/<name>.csv, and its profile (the mean of the segments that start at or
 # after T_END/2, equally long, or of the last one) in OUT/<name>.profile.csv
