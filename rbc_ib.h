@@ -55,6 +55,10 @@
    RBC_IB_NO_IO               the core alone: no writers, no zlib (the
                               checkpoint stays, with a built-in CRC-32).
    RBC_IB_MAX_NODES           the largest grid, in velocity nodes (1 << 26).
+   RBC_IB_OPENMP              define rbc_parallel_for_openmp and use it for
+                              cfg.threads > 1 when no parallel_for is given;
+                              compile with the OpenMP flag: cc -O3 -fopenmp
+                              -DRBC_IB_OPENMP my.c ... (>>parallel).
 
    Usage: the fluid solver
    -----------------------
