@@ -84,7 +84,7 @@ fi
 # after T_END/2, equally long, or of the last one) in OUT/<name>.profile.csv
 join_run() {
   local name=$1 segs=("$O/$1") k=1 last
-  while [ -d "$O/$name.s$k" ]; do segs+=("$O/$name.s$k"); k=$((k + 1)); done
+  while [ -s "$O/$name.s$k/done" ]; do segs+=("$O/$name.s$k"); k=$((k + 1)); done # finished segments only
   awk -F, 'FNR == 1 { f++; if (f == 1) print; next } { t[f, ++n[f]] = $1; row[f, n[f]] = $0 }
     END { for (i = 1; i <= f; i++) for (j = 1; j <= n[i]; j++) if (i == f || t[i, j] < t[i + 1, 1] - 1e-12) print row[i, j] }' \
     $(for d in "${segs[@]}"; do [ -s "$d/rheology.csv" ] && echo "$d/rheology.csv"; done) > "$O/$name.csv"
@@ -227,23 +227,33 @@ third, and the last figure shows the cell-free layer against time. The centre li
 cell-free channel moves gamma_w W/4 per second, so a run of T travels gamma_w T/4 channel
 widths in every channel: 12 in 50 ms, 62 in 250 ms; Chien, Gompper & Fedosov find 25-50
 widths are needed for a converged suspension. The 10 um channels, run to 250 ms, have
-developed at Hct 0.1 to 0.3 (mu_app drifts by 0.04 or less, the layers by 0.1 um or less);
-at Hct 0.45 mu_app was still falling at 250 ms in the 10 and 20 um channels (drifts of
--0.13 and -0.12: a slow rearrangement of the dense core), and the runs of 50 ms (the 40 um
-channels; 20 um at Hct 0.1 and 0.2) are early-time numbers, higher than they will settle:
-between 50 and 250 ms mu_app at Hct 0.45 fell from 2.17 to 1.68 (10 um) and from 2.21 to
-1.89 (20 um). The chains continue from their checkpoints (make rheology with T_END=0.25).
+developed at Hct 0.1 to 0.3 (mu_app drifts by 0.04 or less, the layers by 0.1 um or less), and
+so have the 20 um channels at Hct 0.1 and 0.2 (mu_app drifts of 0.007 or less). At Hct 0.45
+mu_app was still falling at 250 ms in the 10 and 20 um channels (drifts of -0.13 and -0.12: a
+slow rearrangement of the dense core) and at 150 ms in the 40 um one (-0.26); the 40 um
+channels at Hct 0.2 and 0.3 (150 ms) drift by -0.02 and -0.04 but their layers still grow by
+0.4-0.6 um, and the 40 um channel at Hct 0.1 has run 50 ms only. These are upper values: between
+50 and 250 ms mu_app fell from 2.17 to 1.68 (10 um, Hct 0.45), from 2.21 to 1.89 (20 um, Hct
+0.45) and from 1.29 to 1.11 (20 um, Hct 0.2). The chains continue from their checkpoints (make
+rheology with T_END=0.25).
 
-What agrees with the published results: the apparent viscosity rises with the haematocrit,
-and with the width among the developed runs (Hct 0.45: 1.68 at 10 um, 1.89 at 20 um; Hct
-0.3: 1.21 and 1.32), the Fahraeus-Lindqvist effect; the tube haematocrit lies below the
-discharge haematocrit (the Fahraeus effect, H_T/H_D < 1) and the ratio rises towards 1 with
-the haematocrit; the cell-free layer thins as the haematocrit rises (10 um: 3.3 um at Hct
-0.1 and 0.2, 2.8 at 0.3, 1.7 at 0.45): the trends of Pries et al.'s in-vitro fits and of the
-simulations of Fedosov, Caswell, Popel & Karniadakis (Microcirculation 17, 2010). In value,
-the developed 10 um runs lie close to the tubes' band (mu_app 1.11, 1.15, 1.21, 1.68 at Hct
-0.1-0.45 against 1.06, 1.14, 1.24, 1.43 at their H_D), the 20 um ones within 0.2 of it
-(1.32 against 1.40 at Hct 0.3, 1.89 against 1.72 at 0.45). Where 2-D cannot agree: a 2-D cell is a cylinder infinitely long across
+What agrees with the published results: the apparent viscosity rises with the haematocrit in
+every channel, and with the width at Hct 0.3 and 0.45 (Hct 0.3: 1.21, 1.32, 1.50 at 10, 20,
+40 um; Hct 0.45: 1.68, 1.89, 2.45), the Fahraeus-Lindqvist effect; the tube haematocrit lies
+below the discharge haematocrit (the Fahraeus effect, H_T/H_D < 1) and the ratio rises towards
+1 with the haematocrit; the cell-free layer thins as the haematocrit rises (10 um: 3.3 um at
+Hct 0.1 and 0.2, 2.8 at 0.3, 1.7 at 0.45; 40 um: 7.7, 4.7, 2.3 um at Hct 0.2, 0.3, 0.45): the
+trends of Pries et al.'s in-vitro fits and of the simulations of Fedosov, Caswell, Popel &
+Karniadakis (Microcirculation 17, 2010). In value, the developed 10 um runs lie close to the
+tubes' band (mu_app 1.11, 1.15, 1.21, 1.68 at Hct 0.1-0.45 against 1.06, 1.14, 1.24, 1.43 at
+their H_D), the 20 and 40 um ones at Hct 0.1-0.3 0.07-0.14 below it (20 um: 1.03, 1.11, 1.32
+against 1.11, 1.25, 1.40; 40 um: 1.23, 1.50 against 1.35, 1.57), and the not yet developed
+Hct 0.45 runs above it (1.89 against 1.72 at 20 um, 2.45 against 2.00 at 40 um). What does
+not follow the tubes: at Hct 0.1 and 0.2 the developed 20 um runs lie below the 10 um ones
+(1.03 against 1.11, 1.11 against 1.15), the width trend reversed; the 10 um channel holds
+only 3 (Hct 0.1) and 6 (Hct 0.2) cells, each 7.5 um long and 2.6 um thick at rest, so
+these two runs are single files of a few cells rather than a suspension.
+Where 2-D cannot agree: a 2-D cell is a cylinder infinitely long across
 the plane, which at the same area fraction obstructs the flow more than a red cell at the same
 volume fraction does (most at Hct 0.45), and a layer of thickness d takes 2d/W of a channel's
 width but 4d/D of a tube's cross-section, so the Fahraeus effect of a channel is the weaker
