@@ -1669,11 +1669,14 @@ RBC_IB_DEF void rbc_parallel_for_openmp(void *user, int n, rbc_task_fn task, voi
 }
 #endif
 
+/* task t's work slice (RBC__TASK_WORK(nx) doubles): its scratch, and where
+   a stage that reduces leaves the task's result for the caller */
+static double *rbc__task_slice(const rbc_fluid *f, int t) { return f->task_work + RBC__TASK_WORK(f->nx) * (size_t)t; }
+
 /* fn over the blocks [0, nblocks), split into the fluid's tasks */
 static void rbc__parallel(const rbc_fluid *f, int nblocks, rbc__block_fn fn, void *ctx)
 {
     rbc__par p;
-    int t;
     p.fn = fn, p.ctx = ctx, p.nblocks = nblocks, p.work = f->task_work, p.wlen = RBC__TASK_WORK(f->nx);
     p.ntask = f->ntask < nblocks ? f->ntask : nblocks;
     if (p.ntask <= 1) {
@@ -1687,9 +1690,11 @@ static void rbc__parallel(const rbc_fluid *f, int nblocks, rbc__block_fn fn, voi
 #ifdef RBC_IB_OPENMP
     rbc_parallel_for_openmp(NULL, p.ntask, rbc__par_task, &p);
 #else
-    for (t = 0; t < p.ntask; ++t) rbc__par_task(&p, t);
+    {
+        int t;
+        for (t = 0; t < p.ntask; ++t) rbc__par_task(&p, t);
+    }
 #endif
-    (void)t;
 }
 
 RBC_IB_DEF rbc_fluid_config rbc_fluid_config_init(void)
@@ -2084,6 +2089,14 @@ typedef struct rbc__proj_job {
     double *psi, *a, *b; /* a: the spectrum [k][re/im][J]; b: the other buffer */
 } rbc__proj_job;
 
+/* row group g: its first row J0 and its Jn rows */
+static int rbc__proj_group(int ncy, int g, int *Jn)
+{
+    const int J0 = g * RBC__PROJ_ROWS;
+    *Jn = ncy - J0 < RBC__PROJ_ROWS ? ncy - J0 : RBC__PROJ_ROWS;
+    return J0;
+}
+
 static void rbc__proj_fwd_rows(void *ctx, int g0, int g1, double *work)
 {
     const rbc__proj_job *q = (const rbc__proj_job *)ctx;
@@ -2091,7 +2104,8 @@ static void rbc__proj_fwd_rows(void *ctx, int g0, int g1, double *work)
     int I, J, g;
     (void)work;
     for (g = g0; g < g1; ++g) {
-        const int J0 = g * RBC__PROJ_ROWS, Jn = ncy - J0 < RBC__PROJ_ROWS ? ncy - J0 : RBC__PROJ_ROWS;
+        int Jn;
+        const int J0 = rbc__proj_group(ncy, g, &Jn);
         for (I = 0; I < ncx; ++I) {
             double *zr = q->f->zbuf[0] + (size_t)2 * ncy * I, *zi = zr + ncy;
             for (J = J0; J < J0 + Jn; ++J) {
@@ -2147,7 +2161,8 @@ static void rbc__proj_inv_rows(void *ctx, int g0, int g1, double *work)
     int I, J, g;
     (void)work;
     for (g = g0; g < g1; ++g) {
-        const int J0 = g * RBC__PROJ_ROWS, Jn = ncy - J0 < RBC__PROJ_ROWS ? ncy - J0 : RBC__PROJ_ROWS;
+        int Jn;
+        const int J0 = rbc__proj_group(ncy, g, &Jn);
         const double *r = rbc__fft_run_pp(&q->f->fft_coarse, q->a + J0, q->b + J0, Jn, ncy, 1);
         for (I = 0; I < ncx; ++I) {
             const double *zr = r + (size_t)2 * ncy * I;
@@ -2551,11 +2566,10 @@ static int rbc__stage_advection_plan(rbc_fluid *f, const double *Vx, const doubl
     int k, t, bad = 0;
     rbc__scan_job job;
     job.nx = nx, job.Vx = Vx, job.Vy = Vy, job.gx = gx, job.gy = gy;
-    for (t = 0; t < f->ntask; ++t) f->task_work[RBC__TASK_WORK(nx) * (size_t)t] = 0.0,
-                                   f->task_work[RBC__TASK_WORK(nx) * (size_t)t + 1] = 0.0;
+    for (t = 0; t < f->ntask; ++t) rbc__task_slice(f, t)[0] = rbc__task_slice(f, t)[1] = 0.0;
     rbc__parallel(f, f->ny + 1, rbc__scan_rows, &job);
-    for (t = 0; t < f->ntask; ++t) { /* max and sum of zeros: exact, in any order */
-        const double *r = f->task_work + RBC__TASK_WORK(nx) * (size_t)t;
+    for (t = 0; t < f->ntask; ++t) { /* a maximum and an or: exact, in any order */
+        const double *r = rbc__task_slice(f, t);
         vmax2 = r[0] > vmax2 ? r[0] : vmax2;
         bad |= !(r[1] == 0.0);
     }
@@ -6899,6 +6913,8 @@ typedef struct rbc__move_job {
     int which;
 } rbc__move_job;
 #define RBC__MOVE_MSG 512
+/* code, body and message in the smallest slice (nx >= 10) */
+typedef char rbc__move_msg_fits[RBC__TASK_WORK(10) * sizeof(double) >= 2 * sizeof(double) + RBC__MOVE_MSG ? 1 : -1];
 
 static void rbc__move_bodies(void *ctx, int b0, int b1, double *work)
 {
@@ -6917,15 +6933,14 @@ static void rbc__move_bodies(void *ctx, int b0, int b1, double *work)
 
 static int rbc__sim_move_all(rbc_sim *s, const rbc__lie_view *v, int which)
 {
-    rbc_fluid *f = s->fluid;
-    const size_t wl = RBC__TASK_WORK(f->nx);
+    const rbc_fluid *f = s->fluid;
     rbc__move_job job;
     int t, bi, first = s->nbody, rc = RBC_SUCCESS;
     job.s = s, job.v = v, job.which = which;
-    for (t = 0; t < f->ntask; ++t) f->task_work[wl * (size_t)t] = 0.0;
+    for (t = 0; t < f->ntask; ++t) rbc__task_slice(f, t)[0] = 0.0;
     rbc__parallel(f, s->nbody, rbc__move_bodies, &job);
     for (t = 0; t < f->ntask && first == s->nbody; ++t) {
-        const double *w = f->task_work + wl * (size_t)t;
+        const double *w = rbc__task_slice(f, t);
         if (w[0] != 0.0) {
             first = (int)w[1], rc = (int)w[0];
             rbc__format(s->msg, sizeof s->msg, "%s", (const char *)(w + 2));
