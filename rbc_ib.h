@@ -2705,17 +2705,22 @@ static void rbc__diff_rhs(const rbc_fluid *f, const double *su, const double *sv
    of RBC__MODE_BLOCK modes at once in one contiguous loop. Three parallel
    stages (>>parallel): row blocks forward (right side, FFT, into the
    spectrum), mode groups (both sweeps over all j), row blocks back
-   (inverse FFT, out). With L D L^T from dpttrf (e_j = -mu/d_j) only 1/d_j
+   (inverse FFT, out). On one task the sweeps run inside the row blocks
+   instead: the forward sweep over a block's rows, all modes, right after
+   its FFT, and the backward sweep over them, blocks last to first, right
+   before its inverse FFT, so the spectrum is passed over twice, not four
+   times, each time while the block is in cache. Every mode sees the same
+   operations in the same order either way: the same bits. With L D L^T from dpttrf (e_j = -mu/d_j) only 1/d_j
    is needed:
        y_j = b_j + mu (1/d_{j-1}) y_{j-1},   x_j = (1/d_j) (y_j + mu x_{j+1}).
    z and invd point at the group's first mode; rows are 2 nk (z) and nk
    (invd) apart, kn modes in the group. */
-static void rbc__ldl_forward(int m, int nk, int kn, double mu, double *RBC__RESTRICT z,
+static void rbc__ldl_forward(int j0, int j1, int nk, int kn, double mu, double *RBC__RESTRICT z,
                              const double *RBC__RESTRICT invd)
 {
     const size_t row = (size_t)2 * nk; /* re and im of all modes */
     int j, k;
-    for (j = 1; j < m; ++j) {
+    for (j = j0 > 1 ? j0 : 1; j < j1; ++j) { /* rows [j0, j1) of the forward sweep */
         double *zj = z + row * j;
         const double *zp = zj - row, *dp = invd + (size_t)nk * (j - 1);
         RBC__IVDEP
@@ -2727,20 +2732,22 @@ static void rbc__ldl_forward(int m, int nk, int kn, double mu, double *RBC__REST
     }
 }
 
-static void rbc__ldl_backward(int m, int nk, int kn, double mu, double *RBC__RESTRICT z,
+/* rows [j0, j1) of the backward sweep, last row first; m rows in all */
+static void rbc__ldl_backward(int j0, int j1, int m, int nk, int kn, double mu, double *RBC__RESTRICT z,
                               const double *RBC__RESTRICT invd)
 {
     const size_t row = (size_t)2 * nk;
     int j, k;
-    {
+    if (j1 == m) {
         double *zj = z + row * (m - 1);
         const double *dj = invd + (size_t)nk * (m - 1);
         for (k = 0; k < kn; ++k) {
             zj[k] *= dj[k];
             zj[nk + k] *= dj[k];
         }
+        j1 = m - 1;
     }
-    for (j = m - 2; j >= 0; --j) {
+    for (j = j1 - 1; j >= j0; --j) {
         double *zj = z + row * j;
         const double *dj = invd + (size_t)nk * j, *zn = zj + row;
         RBC__IVDEP
@@ -2859,8 +2866,8 @@ static void rbc__diff_sweep_blocks(void *ctx, int c0, int c1, double *work)
     (void)work;
     for (c = c0; c < c1; ++c) {
         const int k0 = c * RBC__MODE_BLOCK, kn = nx - k0 < RBC__MODE_BLOCK ? nx - k0 : RBC__MODE_BLOCK;
-        rbc__ldl_forward(m, nx, kn, d->mu, d->f->zbuf[0] + k0, d->f->diff_invd + k0);
-        rbc__ldl_backward(m, nx, kn, d->mu, d->f->zbuf[0] + k0, d->f->diff_invd + k0);
+        rbc__ldl_forward(0, m, nx, kn, d->mu, d->f->zbuf[0] + k0, d->f->diff_invd + k0);
+        rbc__ldl_backward(0, m, m, nx, kn, d->mu, d->f->zbuf[0] + k0, d->f->diff_invd + k0);
     }
 }
 
@@ -2917,6 +2924,20 @@ static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv
     d.gxb = d.on * d.h2 * f->cfg.body_force_x, d.gyb = d.on * d.h2 * f->cfg.body_force_y;
     d.su = homog ? fx : su, d.sv = homog ? fy : sv; /* homogeneous: read, times alpha = 0 */
     d.fx = fx, d.fy = fy, d.ou = ou, d.ov = ov;
+    if (f->ntask <= 1) { /* one task: the sweeps fused into the row blocks */
+        int b;
+        for (b = 0; b < nblock; ++b) {
+            const int j0 = b * f->diff_jb, j1 = j0 + f->diff_jb < m ? j0 + f->diff_jb : m;
+            rbc__diff_fwd_blocks(&d, b, b + 1, f->task_work);
+            rbc__ldl_forward(j0, j1, f->nx, f->nx, d.mu, f->zbuf[0], f->diff_invd);
+        }
+        for (b = nblock - 1; b >= 0; --b) {
+            const int j0 = b * f->diff_jb, j1 = j0 + f->diff_jb < m ? j0 + f->diff_jb : m;
+            rbc__ldl_backward(j0, j1, m, f->nx, f->nx, d.mu, f->zbuf[0], f->diff_invd);
+            rbc__diff_inv_blocks(&d, b, b + 1, f->task_work);
+        }
+        return RBC_SUCCESS;
+    }
     rbc__parallel(f, nblock, rbc__diff_fwd_blocks, &d);
     rbc__parallel(f, ngroup, rbc__diff_sweep_blocks, &d);
     rbc__parallel(f, nblock, rbc__diff_inv_blocks, &d);

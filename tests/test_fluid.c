@@ -689,11 +689,14 @@ static void test_band_solves_match_lapack(void)
         double *z = (double *)malloc(sizeof(double) * 2 * nx * m), *b = (double *)malloc(sizeof(double) * m);
         double *z0 = (double *)malloc(sizeof(double) * 2 * nx * m);
         for (k = 0; k < 2 * nx * m; ++k) z0[k] = z[k] = test_rand(&seed);
-        /* in the solver's groups of modes (nx = 20: a full group and a part) */
+        /* in the solver's groups of modes (nx = 20: a full group and a part),
+           each sweep in row blocks of 4 (m = 13: three and a part), as the
+           one-task solve runs them: forward first to last, backward last to first */
         for (k = 0; k < nx; k += RBC__MODE_BLOCK) {
             const int kn = nx - k < RBC__MODE_BLOCK ? nx - k : RBC__MODE_BLOCK;
-            rbc__ldl_forward(m, nx, kn, c.viscosity, z + k, f->diff_invd + k);
-            rbc__ldl_backward(m, nx, kn, c.viscosity, z + k, f->diff_invd + k);
+            for (j = 0; j < m; j += 4) rbc__ldl_forward(j, j + 4 < m ? j + 4 : m, nx, kn, c.viscosity, z + k, f->diff_invd + k);
+            for (j = (m - 1) / 4 * 4; j >= 0; j -= 4)
+                rbc__ldl_backward(j, j + 4 < m ? j + 4 : m, m, nx, kn, c.viscosity, z + k, f->diff_invd + k);
         }
         for (k = 0; k < nx; ++k) {
             const int kk = k <= nx / 2 ? k : nx - k;
