@@ -1269,10 +1269,10 @@ static void rbc__cmul_rows(double *yr, double *yi, double c, double s, int m)
 
 /* One radix-p butterfly (p = 2, 3, 4, 5, 8) on m-vectors, the twiddles
    w_n^{pp t} applied before the store. sg = -1 forward, +1 inverse. in[r], out[t] point at element
-   rows (real row, imaginary row ld further). tw holds (cos, sin) of the
+   rows (real row, imaginary row ldi (in) or ldo (out) further). tw holds (cos, sin) of the
    p-1 twiddles; w[t] is (cos, sg sin). */
 static void rbc__bfly(int p, double *const *in, double *const *out, const double *tw, double sg,
-                      int m, int ld)
+                      int m, int ldi, int ldo)
 {
     double w[8][2];
     int j, t;
@@ -1281,10 +1281,10 @@ static void rbc__bfly(int p, double *const *in, double *const *out, const double
         w[t][1] = sg * tw[2 * (t - 1) + 1];
     }
     if (p == 2) {
-        const double *RBC__RESTRICT ar = in[0], *RBC__RESTRICT ai = in[0] + ld;
-        const double *RBC__RESTRICT br = in[1], *RBC__RESTRICT bi = in[1] + ld;
-        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ld;
-        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ld;
+        const double *RBC__RESTRICT ar = in[0], *RBC__RESTRICT ai = in[0] + ldi;
+        const double *RBC__RESTRICT br = in[1], *RBC__RESTRICT bi = in[1] + ldi;
+        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ldo;
+        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ldo;
         RBC__IVDEP
         for (j = 0; j < m; ++j) {
             o0r[j] = ar[j] + br[j];
@@ -1292,14 +1292,14 @@ static void rbc__bfly(int p, double *const *in, double *const *out, const double
             RBC__TWSTORE(o1r, o1i, j, ar[j] - br[j], ai[j] - bi[j], w[1]);
         }
     } else if (p == 4) {
-        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ld;
-        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ld;
-        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ld;
-        const double *RBC__RESTRICT a3r = in[3], *RBC__RESTRICT a3i = in[3] + ld;
-        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ld;
-        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ld;
-        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ld;
-        double *RBC__RESTRICT o3r = out[3], *RBC__RESTRICT o3i = out[3] + ld;
+        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ldi;
+        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ldi;
+        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ldi;
+        const double *RBC__RESTRICT a3r = in[3], *RBC__RESTRICT a3i = in[3] + ldi;
+        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ldo;
+        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ldo;
+        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ldo;
+        double *RBC__RESTRICT o3r = out[3], *RBC__RESTRICT o3i = out[3] + ldo;
         RBC__IVDEP
         for (j = 0; j < m; ++j) {
             const double s02r = a0r[j] + a2r[j], s02i = a0i[j] + a2i[j];
@@ -1317,22 +1317,22 @@ static void rbc__bfly(int p, double *const *in, double *const *out, const double
         /* two length-4 DFTs of the even and odd inputs, E and O, then
            X_t = E_t + w_8^t O_t, X_{t+4} = E_t - w_8^t O_t, w_8 = c (1 + sg i) */
         const double c = 0.70710678118654752440;
-        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ld;
-        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ld;
-        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ld;
-        const double *RBC__RESTRICT a3r = in[3], *RBC__RESTRICT a3i = in[3] + ld;
-        const double *RBC__RESTRICT a4r = in[4], *RBC__RESTRICT a4i = in[4] + ld;
-        const double *RBC__RESTRICT a5r = in[5], *RBC__RESTRICT a5i = in[5] + ld;
-        const double *RBC__RESTRICT a6r = in[6], *RBC__RESTRICT a6i = in[6] + ld;
-        const double *RBC__RESTRICT a7r = in[7], *RBC__RESTRICT a7i = in[7] + ld;
-        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ld;
-        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ld;
-        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ld;
-        double *RBC__RESTRICT o3r = out[3], *RBC__RESTRICT o3i = out[3] + ld;
-        double *RBC__RESTRICT o4r = out[4], *RBC__RESTRICT o4i = out[4] + ld;
-        double *RBC__RESTRICT o5r = out[5], *RBC__RESTRICT o5i = out[5] + ld;
-        double *RBC__RESTRICT o6r = out[6], *RBC__RESTRICT o6i = out[6] + ld;
-        double *RBC__RESTRICT o7r = out[7], *RBC__RESTRICT o7i = out[7] + ld;
+        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ldi;
+        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ldi;
+        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ldi;
+        const double *RBC__RESTRICT a3r = in[3], *RBC__RESTRICT a3i = in[3] + ldi;
+        const double *RBC__RESTRICT a4r = in[4], *RBC__RESTRICT a4i = in[4] + ldi;
+        const double *RBC__RESTRICT a5r = in[5], *RBC__RESTRICT a5i = in[5] + ldi;
+        const double *RBC__RESTRICT a6r = in[6], *RBC__RESTRICT a6i = in[6] + ldi;
+        const double *RBC__RESTRICT a7r = in[7], *RBC__RESTRICT a7i = in[7] + ldi;
+        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ldo;
+        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ldo;
+        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ldo;
+        double *RBC__RESTRICT o3r = out[3], *RBC__RESTRICT o3i = out[3] + ldo;
+        double *RBC__RESTRICT o4r = out[4], *RBC__RESTRICT o4i = out[4] + ldo;
+        double *RBC__RESTRICT o5r = out[5], *RBC__RESTRICT o5i = out[5] + ldo;
+        double *RBC__RESTRICT o6r = out[6], *RBC__RESTRICT o6i = out[6] + ldo;
+        double *RBC__RESTRICT o7r = out[7], *RBC__RESTRICT o7i = out[7] + ldo;
         RBC__IVDEP
         for (j = 0; j < m; ++j) {
             const double s04r = a0r[j] + a4r[j], s04i = a0i[j] + a4i[j];
@@ -1366,12 +1366,12 @@ static void rbc__bfly(int p, double *const *in, double *const *out, const double
         }
     } else if (p == 3) {
         const double s3 = sg * 0.86602540378443864676; /* sg sin(2 pi/3) */
-        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ld;
-        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ld;
-        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ld;
-        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ld;
-        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ld;
-        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ld;
+        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ldi;
+        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ldi;
+        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ldi;
+        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ldo;
+        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ldo;
+        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ldo;
         RBC__IVDEP
         for (j = 0; j < m; ++j) {
             const double t1r = a1r[j] + a2r[j], t1i = a1i[j] + a2i[j];
@@ -1386,16 +1386,16 @@ static void rbc__bfly(int p, double *const *in, double *const *out, const double
     } else if (p == 5) {
         const double c1 = 0.30901699437494742410, c2 = -0.80901699437494742410;
         const double s1 = sg * 0.95105651629515357212, s2 = sg * 0.58778525229247312917;
-        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ld;
-        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ld;
-        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ld;
-        const double *RBC__RESTRICT a3r = in[3], *RBC__RESTRICT a3i = in[3] + ld;
-        const double *RBC__RESTRICT a4r = in[4], *RBC__RESTRICT a4i = in[4] + ld;
-        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ld;
-        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ld;
-        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ld;
-        double *RBC__RESTRICT o3r = out[3], *RBC__RESTRICT o3i = out[3] + ld;
-        double *RBC__RESTRICT o4r = out[4], *RBC__RESTRICT o4i = out[4] + ld;
+        const double *RBC__RESTRICT a0r = in[0], *RBC__RESTRICT a0i = in[0] + ldi;
+        const double *RBC__RESTRICT a1r = in[1], *RBC__RESTRICT a1i = in[1] + ldi;
+        const double *RBC__RESTRICT a2r = in[2], *RBC__RESTRICT a2i = in[2] + ldi;
+        const double *RBC__RESTRICT a3r = in[3], *RBC__RESTRICT a3i = in[3] + ldi;
+        const double *RBC__RESTRICT a4r = in[4], *RBC__RESTRICT a4i = in[4] + ldi;
+        double *RBC__RESTRICT o0r = out[0], *RBC__RESTRICT o0i = out[0] + ldo;
+        double *RBC__RESTRICT o1r = out[1], *RBC__RESTRICT o1i = out[1] + ldo;
+        double *RBC__RESTRICT o2r = out[2], *RBC__RESTRICT o2i = out[2] + ldo;
+        double *RBC__RESTRICT o3r = out[3], *RBC__RESTRICT o3i = out[3] + ldo;
+        double *RBC__RESTRICT o4r = out[4], *RBC__RESTRICT o4i = out[4] + ldo;
         RBC__IVDEP
         for (j = 0; j < m; ++j) {
             const double t1r = a1r[j] + a4r[j], t1i = a1i[j] + a4i[j];
@@ -1417,11 +1417,64 @@ static void rbc__bfly(int p, double *const *in, double *const *out, const double
     }
 }
 
+#define RBC__FFT_FUSE_TEMP 2048 /* doubles on the stack for the fused last two passes */
+static int rbc__fft_own_bfly(int p) { return p <= 5 || p == 8; }
+
+/* Two consecutive passes st, st + 1 (radices p1, p2; stride s, the product
+   of the radices before) in one sweep through an L1 buffer T of p1 p2
+   elements: for each q < s and pp2 < ms2 (the second pass's ms), the p2
+   butterflies of pass st with pp = pp2 + r2 ms2 read src[q + s (pp + r ms1)]
+   into T[p1 r2 + r]; then the p1 butterflies of pass st + 1 read
+   T[p1 r2 + b] and write out[q + s b + s p1 (p2 pp2 + t)]. Every output comes
+   from the same butterflies on the same inputs as in two passes: the same
+   bits, one sweep over the data fewer. The pair writes out (one buffer
+   swap, not two); for the last pair (ms2 = 1) each q reads and writes the
+   same set of elements, so out may be src (in place). T is on the stack
+   (16 KB) of the thread that runs the task. */
+static void rbc__fft_pair(const rbc__fft *f, int st, double *src, double *out, int m, int ld, double sg)
+{
+    double T[RBC__FFT_FUSE_TEMP];
+    double *in[8], *o[8];
+    const int p1 = f->radix[st], p2 = f->radix[st + 1];
+    int s = 1, k, q, pp2, r, b;
+    const double *tw1 = f->cs + f->off[st], *tw2 = f->cs + f->off[st + 1];
+    const size_t el = (size_t)2 * ld, et = (size_t)2 * m;
+    int ms1, ms2;
+    for (k = 0; k < st; ++k) s *= f->radix[k];
+    ms1 = f->n / s / p1, ms2 = ms1 / p2;
+    for (q = 0; q < s; ++q)
+        for (pp2 = 0; pp2 < ms2; ++pp2) {
+            for (k = 0; k < p2; ++k) { /* pass st, pp = pp2 + k ms2 */
+                const int pp = pp2 + k * ms2;
+                for (r = 0; r < p1; ++r) {
+                    in[r] = src + el * (size_t)(q + s * (pp + r * ms1));
+                    o[r] = T + et * (size_t)(p1 * k + r);
+                }
+                rbc__bfly(p1, in, o, tw1 + 2 * pp * (p1 - 1), sg, m, ld, m);
+            }
+            for (b = 0; b < p1; ++b) { /* pass st + 1: its q = q + s b */
+                for (r = 0; r < p2; ++r) {
+                    in[r] = T + et * (size_t)(p1 * r + b);
+                    o[r] = out + el * (size_t)(q + s * b + s * p1 * (p2 * pp2 + r));
+                }
+                rbc__bfly(p2, in, o, tw2 + 2 * pp2 * (p2 - 1), sg, m, m, ld);
+            }
+        }
+}
+
+/* passes st, st + 1 can run as a pair for a batch of m */
+static int rbc__fft_pair_ok(const rbc__fft *f, int st, int m)
+{
+    return st >= 0 && st + 1 < f->nstages && rbc__fft_own_bfly(f->radix[st]) && rbc__fft_own_bfly(f->radix[st + 1]) &&
+           (size_t)2 * m * f->radix[st] * f->radix[st + 1] <= RBC__FFT_FUSE_TEMP;
+}
+
 /* Transform the n elements in x; element e has its real row at x + 2 ld e
    and its imaginary row ld further, m <= ld values each; y is scratch of the
    same size. inverse = 0: exp(-i...), 1: exp(+i...), unnormalized. The
    passes ping-pong between x and y: the result is in the returned buffer
-   (y after an odd number of passes), x and y both overwritten. */
+   (y after an odd number of passes), and x and y are scratch (y may be
+   left untouched). */
 static double *rbc__fft_run_pp(const rbc__fft *f, double *x, double *y, int m, int ld, int inverse)
 {
     double *src = x, *dst = y, *tmp;
@@ -1429,17 +1482,30 @@ static double *rbc__fft_run_pp(const rbc__fft *f, double *x, double *y, int m, i
     int ns = f->n, s = 1, st, pp, q, r, t, j;
     const double sg = inverse ? 1.0 : -1.0;
     const size_t el = (size_t)2 * ld;
-    for (st = 0; st < f->nstages; ++st) {
+    /* the last two passes as a pair (in place), and with four or more
+       passes the first two as well (both pairs out of place): either way
+       the result ends in the buffer it would after nstages passes */
+    const int last = rbc__fft_pair_ok(f, f->nstages - 2, m);
+    const int first = last && f->nstages >= 4 && rbc__fft_pair_ok(f, 0, m);
+    st = 0;
+    if (first) {
+        rbc__fft_pair(f, 0, src, dst, m, ld, sg);
+        ns /= f->radix[0] * f->radix[1];
+        s = f->radix[0] * f->radix[1];
+        tmp = src, src = dst, dst = tmp;
+        st = 2;
+    }
+    for (; st < f->nstages - 2 * last; ++st) {
         const int p = f->radix[st], ms = ns / p;
         const double *tw = f->cs + f->off[st];
         for (pp = 0; pp < ms; ++pp)
             for (q = 0; q < s; ++q) {
-                if (p <= 5 || p == 8) {
+                if (rbc__fft_own_bfly(p)) {
                     for (r = 0; r < p; ++r) {
                         in[r] = src + el * (size_t)(q + s * (pp + r * ms));
                         out[r] = dst + el * (size_t)(q + s * (p * pp + r));
                     }
-                    rbc__bfly(p, in, out, tw + 2 * pp * (p - 1), sg, m, ld);
+                    rbc__bfly(p, in, out, tw + 2 * pp * (p - 1), sg, m, ld, ld);
                     continue;
                 }
                 /* any other (prime) factor: the direct length-p DFT */
@@ -1468,6 +1534,11 @@ static double *rbc__fft_run_pp(const rbc__fft *f, double *x, double *y, int m, i
         src = dst;
         dst = tmp;
     }
+    if (last && first) {
+        rbc__fft_pair(f, f->nstages - 2, src, dst, m, ld, sg);
+        src = dst;
+    } else if (last)
+        rbc__fft_pair(f, f->nstages - 2, src, src, m, ld, sg); /* in place: two passes would end in src */
     return src;
 }
 
@@ -1627,7 +1698,8 @@ static int rbc__fail(rbc_fluid *f, int code, const char *fmt, ...)
    Threads the host controls. A parallel stage cuts its work into a fixed
    set of blocks (rows of the grid, groups of Fourier modes) that depends on
    the grid alone, never on the number of threads, and every block is
-   computed by the same code with the same operations in the same order;
+   computed with the same operations in the same order (by the same code,
+   or on one task by a fused path that keeps them: >>diffusion);
    the tasks only decide which blocks run where. So the results are
    bit-identical for any number of threads (tests/test_parallel.c), and a
    reduction (the CFL maximum) combines exact operations only. Task t of T
@@ -1638,6 +1710,8 @@ static int rbc__fail(rbc_fluid *f, int code, const char *fmt, ...)
 #define RBC__DIFF_BLOCK 16 /* rows per diffusion FFT block (>>diffusion) */
 #define RBC__DIFF_WIDE 640 /* wider grids: blocks of RBC__DIFF_BLOCK / 2 rows, / 4 above twice it */
 #define RBC__MODE_BLOCK 16 /* Fourier modes per group of the sweeps (>>diffusion, >>projection) */
+/* a task's work slice: the diffusion's block and its scratch (4 JB nx),
+   the gradient's four q rows (4 nx), a body's failure message */
 #define RBC__TASK_WORK(nx) ((size_t)4 * RBC__DIFF_BLOCK * (size_t)(nx))
 #define RBC__MAX_THREADS 256
 
@@ -1796,7 +1870,7 @@ static int rbc__check_config(const rbc_fluid_config *c, char *msg, size_t n)
    A = (I,J), B = (I+1,J), C = (I,J+1), D = (I+1,J+1). Index t = 2*(2 dj + di) + upper. */
 static const double rbc__tri_w[8][4] = {
     /* t = 2*(2 dj + di) + upper; corners A, B, C, D. tests/ recompute them
-       from the centroids; as constants the compiler folds the zero weights. */
+       from the centroids. */
     {2.0 / 3, 1.0 / 6, 0, 1.0 / 6}, {2.0 / 3, 0, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 0, 1.0 / 6},
     {1.0 / 3, 1.0 / 3, 0, 1.0 / 3}, {1.0 / 3, 0, 1.0 / 3, 1.0 / 3}, {1.0 / 6, 0, 2.0 / 3, 1.0 / 6},
     {1.0 / 6, 1.0 / 6, 0, 2.0 / 3}, {1.0 / 6, 0, 1.0 / 6, 2.0 / 3}};
@@ -1807,21 +1881,21 @@ static const double rbc__tri_w[8][4] = {
    Two passes, both plain loops: (1) each coarse square sums its 8 fine
    triangles into its 4 corners (cs[c], c = A, B, C, D); (2) each coarse node
    gathers the corners of the (up to) 4 squares around it. */
-RBC__INLINE void rbc__div_square(const rbc_fluid *f, const double *RBC__RESTRICT u,
-                                 const double *RBC__RESTRICT v, double *RBC__RESTRICT cs, size_t ncs,
-                                 size_t sq, int I, int J, int last)
+RBC__INLINE void rbc__div_square(const rbc_fluid *f, const double *const *RBC__RESTRICT ur,
+                                 const double *const *RBC__RESTRICT vr, double *RBC__RESTRICT cs, size_t ncs,
+                                 size_t sq, int I, int last)
 {
-    const int nx = f->nx;
     const double half_h = 0.5 * f->h; /* |T| / h */
     double sA = 0, sB = 0, sC = 0, sD = 0;
     int k;
     for (k = 0; k < 4; ++k) {
+        /* ur[dj], ur[dj + 1]: fine rows 2J + dj and the one above */
         const int di = k & 1, dj = k >> 1;
-        const int fi = 2 * I + di, fj = 2 * J + dj;
-        const int fi1 = (last && di) ? 0 : fi + 1; /* periodic wrap of the last column */
-        const size_t a = (size_t)fj * nx + fi, b = (size_t)fj * nx + fi1, c = a + nx, dd = b + nx;
-        const double divL = half_h * ((u[b] - u[a]) + (v[dd] - v[b]));
-        const double divU = half_h * ((u[dd] - u[c]) + (v[c] - v[a]));
+        const int a = 2 * I + di, b = (last && di) ? 0 : a + 1; /* periodic wrap of the last column */
+        const double *RBC__RESTRICT u0 = ur[dj], *RBC__RESTRICT u1 = ur[dj + 1];
+        const double *RBC__RESTRICT v0 = vr[dj], *RBC__RESTRICT v1 = vr[dj + 1];
+        const double divL = half_h * ((u0[b] - u0[a]) + (v1[b] - v0[b]));
+        const double divU = half_h * ((u1[b] - u1[a]) + (v1[a] - v0[a]));
         const double *wL = rbc__tri_w[2 * k], *wU = rbc__tri_w[2 * k + 1];
         sA += wL[0] * divL + wU[0] * divU;
         sB += wL[1] * divL + wU[1] * divU;
@@ -1838,21 +1912,39 @@ RBC__INLINE void rbc__div_square(const rbc_fluid *f, const double *RBC__RESTRICT
    squares, then the nodes' gathers by rows of coarse nodes. */
 typedef struct rbc__div_job {
     const rbc_fluid *f;
-    const double *u, *v;
+    const double *u, *v;   /* the field's interior rows */
+    const double *wu, *wv; /* its wall rows */
+    double *cu, *cv;       /* NULL, or where the interior rows are copied to */
     double *d;
 } rbc__div_job;
 
+/* Square rows J0..J1-1; with a copy (cu), fine rows 2 J0 .. 2 J1 - 1
+   (interior ones) are copied from (u, v) to (cu, cv) on the way, so the
+   projection needs no copy pass of its own. The squares read the interior
+   rows from (u, v) and the wall rows 0 and ny from (wu, wv), so no task
+   writes a row that another task reads. */
 static void rbc__div_square_rows(void *ctx, int J0, int J1, double *work)
 {
     const rbc__div_job *q = (const rbc__div_job *)ctx;
-    const int ncx = q->f->ncx;
+    const int nx = q->f->nx, ny = q->f->ny, ncx = q->f->ncx;
     const size_t ncs = (size_t)ncx * (q->f->ncy - 1); /* coarse squares */
-    int I, J;
+    int I, J, r;
     (void)work;
     for (J = J0; J < J1; ++J) {
+        const double *ur[3], *vr[3];
+        for (r = 0; r < 3; ++r) {
+            const size_t o = (size_t)(2 * J + r) * nx;
+            const int wall = 2 * J + r == 0 || 2 * J + r == ny;
+            ur[r] = (wall ? q->wu : q->u) + o;
+            vr[r] = (wall ? q->wv : q->v) + o;
+            if (q->cu && r < 2 && !wall) {
+                memcpy(q->cu + o, q->u + o, (size_t)nx * sizeof(double));
+                memcpy(q->cv + o, q->v + o, (size_t)nx * sizeof(double));
+            }
+        }
         RBC__IVDEP
-        for (I = 0; I < ncx - 1; ++I) rbc__div_square(q->f, q->u, q->v, q->f->proj_cs, ncs, (size_t)J * ncx + I, I, J, 0);
-        rbc__div_square(q->f, q->u, q->v, q->f->proj_cs, ncs, (size_t)J * ncx + ncx - 1, ncx - 1, J, 1);
+        for (I = 0; I < ncx - 1; ++I) rbc__div_square(q->f, ur, vr, q->f->proj_cs, ncs, (size_t)J * ncx + I, I, 0);
+        rbc__div_square(q->f, ur, vr, q->f->proj_cs, ncs, (size_t)J * ncx + ncx - 1, ncx - 1, 1);
     }
 }
 
@@ -1885,30 +1977,53 @@ static void rbc__div_gather_rows(void *ctx, int J0, int J1, double *work)
     }
 }
 
-static void rbc__apply_div(const rbc_fluid *f, const double *u, const double *v, double *d)
+/* d = B(u, v) with the interior rows of (u, v) and the wall rows of
+   (wu, wv); cu != NULL: those interior rows copied into (cu, cv) */
+static void rbc__div_rows_of(const rbc_fluid *f, const double *u, const double *v, const double *wu, const double *wv,
+                             double *cu, double *cv, double *d)
 {
     rbc__div_job q;
-    q.f = f, q.u = u, q.v = v, q.d = d;
+    q.f = f, q.u = u, q.v = v, q.wu = wu, q.wv = wv, q.cu = cu, q.cv = cv, q.d = d;
     rbc__parallel(f, f->ncy - 1, rbc__div_square_rows, &q);
     rbc__parallel(f, f->ncy, rbc__div_gather_rows, &q);
 }
 
+static void rbc__apply_div(const rbc_fluid *f, const double *u, const double *v, double *d)
+{
+    rbc__div_rows_of(f, u, v, u, v, NULL, NULL, d);
+}
+
 /* (gx, gy) = B^T p at the interior fine nodes (wall rows set to 0): the exact
    transpose of rbc__apply_div. (1) q_T = |T| p(centroid_T) / h on every fine
-   triangle (qL, qU arrays); (2) each node gathers its six triangles with
+   triangle (qL, qU, one cell row at a time); (2) each node gathers its six triangles with
    h grad(lambda): L: a (-1,0), b (1,-1), d (0,1); U: a (0,-1), d (1,0), c (-1,1):
        gx(i,j) = -qL(i,j) + qL(i-1,j) + qU(i-1,j-1) - qU(i,j-1)
        gy(i,j) = -qU(i,j) - qL(i-1,j) + qL(i-1,j-1) + qU(i,j-1). */
-RBC__INLINE void rbc__grad_square(double *RBC__RESTRICT qL, double *RBC__RESTRICT qU, int nx, int J, int I,
-                                  double half_h, double pA, double pB, double pC, double pD)
+RBC__INLINE void rbc__grad_qrow_s(const double *RBC__RESTRICT p0, const double *RBC__RESTRICT p1, int ncx,
+                                  double half_h, double *RBC__RESTRICT qL, double *RBC__RESTRICT qU, const int s)
 {
-    int k;
-    for (k = 0; k < 4; ++k) {
-        const size_t c = (size_t)(2 * J + (k >> 1)) * nx + 2 * I + (k & 1);
-        const double *wL = rbc__tri_w[2 * k], *wU = rbc__tri_w[2 * k + 1];
-        qL[c] = half_h * (wL[0] * pA + wL[1] * pB + wL[2] * pC + wL[3] * pD);
-        qU[c] = half_h * (wU[0] * pA + wU[1] * pB + wU[2] * pC + wU[3] * pD);
+    /* fine cell (2I + di, 2J + s) is t = 2 (2 s + di) + upper of square (I, J) */
+    const double *a = rbc__tri_w[4 * s], *b = rbc__tri_w[4 * s + 1];
+    const double *c = rbc__tri_w[4 * s + 2], *d = rbc__tri_w[4 * s + 3];
+    int I;
+    RBC__IVDEP
+    for (I = 0; I < ncx; ++I) {
+        const int I1 = I + 1 == ncx ? 0 : I + 1;
+        const double pA = p0[I], pB = p0[I1], pC = p1[I], pD = p1[I1];
+        qL[2 * I] = half_h * (a[0] * pA + a[1] * pB + a[2] * pC + a[3] * pD);
+        qU[2 * I] = half_h * (b[0] * pA + b[1] * pB + b[2] * pC + b[3] * pD);
+        qL[2 * I + 1] = half_h * (c[0] * pA + c[1] * pB + c[2] * pC + c[3] * pD);
+        qU[2 * I + 1] = half_h * (d[0] * pA + d[1] * pB + d[2] * pC + d[3] * pD);
     }
+}
+
+/* q of fine cell row r = 2J + s, from coarse rows J and J + 1 (s a
+   constant in each call) */
+static void rbc__grad_qrow(const double *p, int ncx, int r, double half_h, double *qL, double *qU)
+{
+    const double *p0 = p + (size_t)(r >> 1) * ncx;
+    if (r & 1) rbc__grad_qrow_s(p0, p0 + ncx, ncx, half_h, qL, qU, 1);
+    else rbc__grad_qrow_s(p0, p0 + ncx, ncx, half_h, qL, qU, 0);
 }
 
 /* subtract = 0: (gx, gy) = B0^T p; subtract = 1: (gx, gy) -= B0^T p at the
@@ -1920,36 +2035,21 @@ typedef struct rbc__grad_job {
     int subtract;
 } rbc__grad_job;
 
-static void rbc__grad_square_rows(void *ctx, int J0, int J1, double *work)
+/* node rows 1 + b0 .. b1, one parallel stage (>>parallel): node row j
+   gathers the q of cell rows j (L0, U0) and j - 1 (L1, U1), made row by
+   row into the task's work slice, so no array of q is written; a task
+   makes the cell row below its first node row itself */
+static void rbc__grad_rows(void *ctx, int b0, int b1, double *work)
 {
     const rbc__grad_job *q = (const rbc__grad_job *)ctx;
     const int nx = q->f->nx, ncx = q->f->ncx;
     const double half_h = 0.5 * q->f->h;
-    double *RBC__RESTRICT qL = q->f->w[6], *RBC__RESTRICT qU = q->f->w[7];
-    int I, J;
-    (void)work;
-    for (J = J0; J < J1; ++J) {
-        const double *RBC__RESTRICT p0 = q->p + (size_t)J * ncx, *RBC__RESTRICT p1 = p0 + ncx;
-        RBC__IVDEP
-        for (I = 0; I < ncx; ++I) {
-            const int I1 = I + 1 == ncx ? 0 : I + 1;
-            rbc__grad_square(qL, qU, nx, J, I, half_h, p0[I], p0[I1], p1[I], p1[I1]);
-        }
-    }
-}
-
-/* node rows 1 + b0 .. b1 */
-static void rbc__grad_gather_rows(void *ctx, int b0, int b1, double *work)
-{
-    const rbc__grad_job *q = (const rbc__grad_job *)ctx;
-    const int nx = q->f->nx;
-    const double *qL = q->f->w[6], *qU = q->f->w[7];
+    double *L1 = work, *U1 = work + nx, *L0 = work + 2 * (size_t)nx, *U0 = work + 3 * (size_t)nx, *tmp;
     int i, j;
-    (void)work;
+    rbc__grad_qrow(q->p, ncx, b0, half_h, L1, U1); /* the cell row below node row b0 + 1 */
     for (j = b0 + 1; j <= b1; ++j) {
-        const double *L0 = qL + (size_t)j * nx, *U0 = qU + (size_t)j * nx;
-        const double *L1 = L0 - nx, *U1 = U0 - nx; /* cell row j-1 */
         double *RBC__RESTRICT ox = q->gx + (size_t)j * nx, *RBC__RESTRICT oy = q->gy + (size_t)j * nx;
+        rbc__grad_qrow(q->p, ncx, j, half_h, L0, U0);
         if (q->subtract) {
             ox[0] -= -L0[0] + L0[nx - 1] + U1[nx - 1] - U1[0];
             oy[0] -= -U0[0] - L0[nx - 1] + L1[nx - 1] + U1[0];
@@ -1967,20 +2067,19 @@ static void rbc__grad_gather_rows(void *ctx, int b0, int b1, double *work)
                 oy[i] = -U0[i] - L0[i - 1] + L1[i - 1] + U1[i];
             }
         }
+        tmp = L1, L1 = L0, L0 = tmp; /* cell row j is the next node row's row below */
+        tmp = U1, U1 = U0, U0 = tmp;
     }
 }
 
 /* subtract = 0: (gx, gy) = B0^T p; subtract = 1: (gx, gy) -= B0^T p at the
-   interior nodes (the projection's update, without a gradient array).
-   Two parallel stages: the triangles' q by rows of squares, the nodes'
-   gathers by node rows. */
+   interior nodes (the projection's update, without a gradient array). */
 static void rbc__grad_op(const rbc_fluid *f, const double *p, double *gx, double *gy, int subtract)
 {
     const int nx = f->nx, ny = f->ny;
     rbc__grad_job q;
     q.f = f, q.p = p, q.gx = gx, q.gy = gy, q.subtract = subtract;
-    rbc__parallel(f, f->ncy - 1, rbc__grad_square_rows, &q);
-    rbc__parallel(f, ny - 1, rbc__grad_gather_rows, &q);
+    rbc__parallel(f, ny - 1, rbc__grad_rows, &q);
     if (!subtract) {
         memset(gx, 0, (size_t)nx * sizeof(double));
         memset(gy, 0, (size_t)nx * sizeof(double));
@@ -2258,9 +2357,10 @@ static void rbc__set_walls(rbc_fluid *f, double *u, double *v)
     }
 }
 
-/* (u, v) <- the projection of (u, v), in place, with the walls set to g
-   (homog: to 0); psi into the coarse array psi. Uses f->w[6], f->w[7]. */
-static int rbc__project_in_place(rbc_fluid *f, double *u, double *v, double *psi, int homog)
+/* (u, v) <- the projection of (su, sv) (su == NULL: of (u, v), in place),
+   with the walls set to g (homog: to 0); psi into the coarse array psi. */
+static int rbc__project_from(rbc_fluid *f, const double *su, const double *sv, double *u, double *v, double *psi,
+                             int homog)
 {
     int rc;
     if (homog) {
@@ -2269,11 +2369,17 @@ static int rbc__project_in_place(rbc_fluid *f, double *u, double *v, double *psi
         memset(v + (size_t)f->ny * f->nx, 0, (size_t)f->nx * sizeof(double));
     } else
         rbc__set_walls(f, u, v);
-    rbc__apply_div(f, u, v, psi);
+    if (su) rbc__div_rows_of(f, su, sv, u, v, u, v, psi); /* u = su with the walls, on the way */
+    else rbc__apply_div(f, u, v, psi);
     rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__proj_solve_fast(f, psi) : rbc__proj_solve_ref(f, psi);
     if (rc != RBC_SUCCESS) return rc;
     rbc__grad_op(f, psi, u, v, 1); /* u' = u~ - B0^T psi */
     return RBC_SUCCESS;
+}
+
+static int rbc__project_in_place(rbc_fluid *f, double *u, double *v, double *psi, int homog)
+{
+    return rbc__project_from(f, NULL, NULL, u, v, psi, homog);
 }
 
 /* Stage (16):
@@ -2283,9 +2389,7 @@ static int rbc__project_in_place(rbc_fluid *f, double *u, double *v, double *psi
    The state (u, v, p, t) is not changed. */
 static int rbc__stage_projection(rbc_fluid *f)
 {
-    memcpy(f->up, f->u, (size_t)f->nnode * sizeof(double));
-    memcpy(f->vp, f->v, (size_t)f->nnode * sizeof(double));
-    return rbc__project_in_place(f, f->up, f->vp, f->cwork, 0);
+    return rbc__project_from(f, f->u, f->v, f->up, f->vp, f->cwork, 0); /* u~ copied in the divergence */
 }
 
 /* p = -(rho h^2/dt) psi (increment 0) or p += it (1), psi (f->cwork)
@@ -6688,13 +6792,16 @@ static int rbc__sim_contact(rbc_sim *s)
     rbc__contact *c = &s->ct;
     const double L = s->grid.length, H = s->grid.height, r0 = rbc__contact_range(s);
     const double D = s->cfg.contact_energy, beta = s->cfg.contact_steepness / r0;
-    const int nb = c->nbx * c->nby;
-    int bi, i, k, q, m, part[5], ntot = 0, rc;
+    int bi, i, k = 0, q, m, part[5], ntot = 0, rc;
     for (bi = 0; bi < s->nbody; ++bi) ntot += s->bodies[bi].n;
     if ((rc = rbc__contact_alloc(s, ntot)) != RBC_SUCCESS) return rc;
     rbc__contact_gather(s, c, 1);
-    for (k = 0; k < nb; ++k)
+    /* the occupied bins in increasing order, found from the sorted nodes
+       (there are far more bins than nodes: side ~ h); empty ones add nothing */
+    for (i = 0; i < ntot; i = c->start[k + 1]) {
+        k = c->bin[c->order[i]];
         for (m = rbc__bin_partners(c, k, part), q = 0; q < m; ++q) rbc__contact_bins(c, k, part[q], L, D, beta, r0);
+    }
     for (k = 0; k < ntot; ++k) { /* the walls */
         double fr;
         if (c->y[k] < r0) c->e[k] += rbc__contact_pair(D, beta, r0, c->y[k], &fr), c->fy[k] += fr;
@@ -6717,7 +6824,7 @@ RBC_IB_DEF int rbc_sim_min_gap(const rbc_sim *s, double range, double *gap, int 
     rbc__contact c;
     rbc__mem mem;
     double best2;
-    int ntot = 0, bi, k, q, m, part[5], p, r;
+    int ntot = 0, bi, k = 0, q, m, part[5], p, r, first;
     if (gap) *gap = NAN;
     if (body_a) *body_a = -1;
     if (body_b) *body_b = -1;
@@ -6739,8 +6846,8 @@ RBC_IB_DEF int rbc_sim_min_gap(const rbc_sim *s, double range, double *gap, int 
     c.y = c.x + ntot + 1, c.fx = c.y + ntot + 1, c.fy = c.fx + ntot + 1, c.e = c.fy + ntot + 1;
     rbc__contact_gather(s, &c, 0);
     best2 = range * range;
-    for (k = 0; k < c.nbx * c.nby; ++k)
-        for (m = rbc__bin_partners(&c, k, part), q = 0; q < m; ++q)
+    for (first = 0; first < ntot; first = c.start[k + 1]) /* the occupied bins, in order */
+        for (k = c.bin[c.order[first]], m = rbc__bin_partners(&c, k, part), q = 0; q < m; ++q)
             for (p = c.start[k]; p < c.start[k + 1]; ++p)
                 for (r = part[q] == k ? p + 1 : c.start[part[q]]; r < c.start[part[q] + 1]; ++r) {
                     const int i = c.order[p], j = c.order[r];
@@ -8866,7 +8973,13 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
             rbc_parallel_for_openmp; results bit-identical for any thread
             count (not stored in checkpoints). The stages run over fixed
             blocks of rows and groups of 16 modes; every result is
-            bit-identical to before (tests/reference.sh).
+            bit-identical to before (tests/reference.sh). Fewer passes
+            over the fields, the same bits: on one task the diffusion's
+            tridiagonal sweeps run inside its FFT row blocks; the pressure
+            gradient makes its triangle values row by row (no q arrays);
+            the projection copies u into u' inside the divergence; the
+            FFT's last two passes run as one; contact visits only the
+            occupied bins (it visited every bin, ~h wide).
      0.2.0  the Lie step as named stages with one force hook (rbc_fluid_step
             and rbc_sim_step share it); immersed bodies behind a per-kind
             table (the membrane the first kind); checkpoint version 2 (kind

@@ -61,4 +61,50 @@ static void test_fft_matches_dft(void)
     }
 }
 
-#define FFT_TESTS {"fft: mixed radix equals the direct DFT", test_fft_matches_dft},
+/* The last two passes, and with four or more passes the first two, run as
+   pairs (one sweep each through a stack buffer) when the batch is small, as
+   single passes otherwise: the same butterflies on the same inputs, so the
+   same bits. A batch of 3 (pairs) against one of 120 (too big for the
+   buffer: single passes) whose first 3 sequences are the same; 640 and 1280
+   have four passes (both pairs), 10240 five (a single pass between). */
+static void test_fft_fused_bits(void)
+{
+    static const int lengths[] = {12, 20, 40, 80, 160, 320, 640, 1280, 10240};
+    const int m1 = 3, m2 = 120;
+    rbc__mem mem;
+    unsigned long long seed = 5;
+    size_t li;
+    memset(&mem, 0, sizeof mem);
+    for (li = 0; li < sizeof lengths / sizeof lengths[0]; ++li) {
+        const int n = lengths[li];
+        rbc__fft f;
+        double *x1 = (double *)malloc(sizeof(double) * 2 * m1 * n), *y1 = (double *)malloc(sizeof(double) * 2 * m1 * n);
+        double *x2 = (double *)malloc(sizeof(double) * 2 * m2 * n), *y2 = (double *)malloc(sizeof(double) * 2 * m2 * n);
+        int k, b, inv, same = 1, pa, pb;
+        CHECK(rbc__fft_init(&f, n, &mem) == RBC_SUCCESS, "init n=%d", n);
+        pa = f.radix[f.nstages - 2], pb = f.radix[f.nstages - 1];
+        /* the two sizes take the two paths */
+        CHECK(2 * m1 * pa * pb <= RBC__FFT_FUSE_TEMP && 2 * m2 * pa * pb > RBC__FFT_FUSE_TEMP, "n=%d: radices %d, %d",
+              n, pa, pb);
+        for (inv = 0; inv < 2; ++inv) {
+            for (k = 0; k < n; ++k)
+                for (b = 0; b < m2; ++b) {
+                    const double re = test_rand(&seed), im = test_rand(&seed);
+                    x2[2 * m2 * k + b] = re, x2[2 * m2 * k + m2 + b] = im;
+                    if (b < m1) x1[2 * m1 * k + b] = re, x1[2 * m1 * k + m1 + b] = im;
+                }
+            fft_in_x(&f, x1, y1, m1, inv);
+            fft_in_x(&f, x2, y2, m2, inv);
+            for (k = 0; k < n; ++k)
+                for (b = 0; b < m1; ++b)
+                    same &= memcmp(&x1[2 * m1 * k + b], &x2[2 * m2 * k + b], sizeof(double)) == 0 &&
+                            memcmp(&x1[2 * m1 * k + m1 + b], &x2[2 * m2 * k + m2 + b], sizeof(double)) == 0;
+        }
+        CHECK(same, "n=%d: the fused passes differ from single passes", n);
+        rbc__fft_free(&f, &mem);
+        free(x1), free(y1), free(x2), free(y2);
+    }
+}
+
+#define FFT_TESTS {"fft: mixed radix equals the direct DFT", test_fft_matches_dft}, \
+    {"fft: passes fused in pairs give the bits of single passes", test_fft_fused_bits},

@@ -27,6 +27,8 @@ done
 jobs+=("poilam_0.55 case=poiseuille s_star=0.55 viscosity_ratio=5 t_end=10e-3 every=250 vtk=0 png=1 png_width=600")
 # the fast viscous solve checked against the PCG reference on one long run
 jobs+=("pcg_0.90_8 case=shear s_star=0.90 viscosity_ratio=8 viscous_solver=pcg t_end=0.04 every=200 vtk=0 png=0")
+# PRINT_JOBS=1: print the runs (name, then keys), one a line, and stop (make paper puts them in its sweep)
+if [ "${PRINT_JOBS:-0}" = 1 ]; then printf '%s\n' "${jobs[@]}"; exit 0; fi
 . "$top/tools/jobs.sh"
 run_jobs lambda_sweep "$run" "$O" "${jobs[@]}"
 # The reference: Keller & Skalak's equation for a tank-treading ellipse in

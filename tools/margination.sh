@@ -27,9 +27,11 @@ W=20e-6 L=80e-6 DPDX=1.2e5 NP=40
 # stiffness (stable to 4 times: docs/MODEL.md), so that a platelet squeezed between cells
 # keeps its shape to well within the step's tolerance (half the marker spacing)
 common="width=$L height=$W dpdx=$DPDX platelets=$NP contact_energy=3e-14 rigid_stiffness=1300 t_end=$T_END every=1000 checkpoint_every=50000 vtk=0 png=0"
+jobs=("mg_rbc case=suspension hct=0.3 $common" "mg_plasma case=poiseuille cells=0 t_stop=0 $common")
+# PRINT_JOBS=1: print the runs (name, then keys), one a line, and stop (make paper puts them in its sweep)
+if [ "${PRINT_JOBS:-0}" = 1 ]; then printf '%s\n' "${jobs[@]}"; exit 0; fi
 . "$top/tools/jobs.sh"
-run_jobs margination "$run" "$O" "mg_rbc case=suspension hct=0.3 $common" \
-  "mg_plasma case=poiseuille cells=0 t_stop=0 $common"
+run_jobs margination "$run" "$O" "${jobs[@]}"
 # per output time: the mean distance from the nearer wall (um) and the fraction within 3 um
 series() { awk -F, -v W=$W 'NR > 1 { d = $4 < W - $4 ? $4 : W - $4; s[$1] += d; n[$1]++; if (d < 3e-6) near[$1]++ }
   END { for (t in s) printf "%.6f %.4f %.4f\n", 1e3 * t, 1e6 * s[t] / n[t], near[t] / n[t] }' "$1/rigid.csv" | sort -g; }

@@ -75,9 +75,18 @@ t0=$(date +%s)
 
 # the runs through tools/rbc_sweep (GNU parallel), as every study script does (tools/jobs.sh)
 . tools/jobs.sh
+# One sweep for every run of make paper, so that no core waits at the end of
+# a part: the margination study's two runs (the longest, ~10 min each) and
+# the lambda sweep's PCG check first, then the E1-E5 runs (longest first),
+# then the lambda sweep's other runs (~1 min each). Their scripts, called for
+# the analysis below, find their runs done.
+{ PRINT_JOBS=1 bash tools/margination.sh "$O" "$F"
+  PRINT_JOBS=1 bash tools/lambda_sweep.sh "$O" "$F" | grep '^pcg'
+  cat "$O/paper_jobs.txt"
+  PRINT_JOBS=1 bash tools/lambda_sweep.sh "$O" "$F" | grep -v '^pcg'; } > "$O/all_jobs.txt"
 if [ "${SKIP_RUNS:-0}" != 1 ]; then
-  echo "paper: $(wc -l < "$O/paper_jobs.txt") runs, $jobs at a time by tools/rbc_sweep (logs in $O/*.log; runs done before are kept: rm -rf $O to redo them)"
-  mapfile -t J < "$O/paper_jobs.txt"
+  echo "paper: $(wc -l < "$O/all_jobs.txt") runs, $jobs at a time by tools/rbc_sweep (logs in $O/*.log; runs done before are kept: rm -rf $O to redo them)"
+  mapfile -t J < "$O/all_jobs.txt"
   JOBS=$jobs run_jobs paper "$R" "$O" "${J[@]}"
   echo $(( $(date +%s) - t0 )) > "$O/runtime_s"
   echo "paper: runs done in $(cat "$O/runtime_s") s"
@@ -384,7 +393,9 @@ cat > VALIDATION.md.tmp <<MD
 Paper's resolution everywhere: h = 0.125 um (80 points per 10 um), dt = 1 us,
 N = 76, r0 = 2.8 um; rho = 1000 kg/m^3, mu = 1.2e-3 Pa s unless stated.
 Moduli in J/m = the paper's "N m" x 100 ([docs/MODEL.md](docs/MODEL.md), section 4). Reference
-LAPACK. Time of the runs of \`make paper\`: $runtime s on this 2-core machine (2 at a time).
+LAPACK. Wall time of \`make paper\` on this 2-core machine, $jobs runs at a time (tools/rbc_sweep under GNU
+parallel), one thread each: @TOTAL@ s in all, $runtime s of it the $(wc -l < "$O/all_jobs.txt") runs in one sweep ($(wc -l < "$O/paper_jobs.txt") of E1-E5,
+the lambda sweep's and the margination study's).
 Figures: [fig3_energy](figures/fig3_energy.png), [fig3_shapes](figures/fig3_shapes.png),
 [fig4 biconcave](figures/fig4_biconcave.png), [fig4 ellipse](figures/fig4_ellipse.png),
 [fig5 angle](figures/fig5_angle.png), [fig5 frequency](figures/fig5_frequency.png),
@@ -546,8 +557,11 @@ cell-to-wall distance, and what exactly it calls a circle.
 MD
 { bash tools/md_section.sh get VALIDATION.md "Blood in channels"; echo; # make rheology's and make validate's, kept
   bash tools/md_section.sh get VALIDATION.md "Rigid bodies: Jeffery orbit"; } > VALIDATION.rheology.tmp
-{ echo; bash tools/lambda_sweep.sh "$O" "$F"; echo; bash tools/margination.sh "$O/margination" "$F"; echo; bash tools/convergence_md.sh; } >> VALIDATION.md.tmp
+{ echo; bash tools/lambda_sweep.sh "$O" "$F"; echo; bash tools/margination.sh "$O" "$F"; echo; bash tools/convergence_md.sh; } >> VALIDATION.md.tmp
 if [ -s VALIDATION.rheology.tmp ]; then { echo; cat VALIDATION.rheology.tmp; } >> VALIDATION.md.tmp; fi
 rm -f VALIDATION.rheology.tmp
+# the whole make paper's wall time (SKIP_RUNS=1: the one of the last full run)
+[ "${SKIP_RUNS:-0}" != 1 ] && echo $(( $(date +%s) - t0 )) > "$O/total_s"
+sed -i "s/@TOTAL@/$(cat "$O/total_s" 2>/dev/null || echo "?")/" VALIDATION.md.tmp
 mv VALIDATION.md.tmp VALIDATION.md
 echo "paper: wrote VALIDATION.md and $(ls $F/*.png 2>/dev/null | wc -l) figures in $F/ ($(( $(date +%s) - t0 )) s in all)"
