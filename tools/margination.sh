@@ -26,7 +26,7 @@ W=20e-6 L=80e-6 DPDX=1.2e5 NP=40
 # contact as in case=suspension (3e-14 J/m) in both runs; the tethers at 3 times the automatic
 # stiffness (stable to 4 times: docs/MODEL.md), so that a platelet squeezed between cells
 # keeps its shape to well within the step's tolerance (half the marker spacing)
-common="width=$L height=$W dpdx=$DPDX platelets=$NP contact_energy=3e-14 rigid_stiffness=1300 t_end=$T_END every=1000 checkpoint_every=50000 vtk=0 png=0"
+common="width=$L height=$W dpdx=$DPDX platelets=$NP contact_energy=3e-14 rigid_stiffness=1300 t_end=$T_END every=1000 checkpoint_every=50000 vtk=0 png=0 png_width=1200"
 jobs=("mg_rbc case=suspension hct=0.3 $common" "mg_plasma case=poiseuille cells=0 t_stop=0 $common")
 # PRINT_JOBS=1: print the runs (name, then keys), one a line, and stop (make paper puts them in its sweep)
 if [ "${PRINT_JOBS:-0}" = 1 ]; then printf '%s\n' "${jobs[@]}"; exit 0; fi

@@ -508,7 +508,7 @@ two halvings, the observed order and the Richardson limit dt -> 0:
 | --- | --- | --- | --- | --- | --- | --- |
 $e5dt_rows$o2_row
 
-The second-order step (`scheme=order2`, last row) at the same dt; the Lie rows are the paper's scheme.
+The second-order step (\`scheme=order2\`, last row) at the same dt; the Lie rows are the paper's scheme.
 $si_line
 $rho_line
 
@@ -557,7 +557,10 @@ cell-to-wall distance, and what exactly it calls a circle.
 MD
 { bash tools/md_section.sh get VALIDATION.md "Blood in channels"; echo; # make rheology's and make validate's, kept
   bash tools/md_section.sh get VALIDATION.md "Rigid bodies: Jeffery orbit"; } > VALIDATION.rheology.tmp
-{ echo; bash tools/lambda_sweep.sh "$O" "$F"; echo; bash tools/margination.sh "$O" "$F"; echo; bash tools/convergence_md.sh; } >> VALIDATION.md.tmp
+{ echo; bash tools/lambda_sweep.sh "$O" "$F"; echo; bash tools/margination.sh "$O" "$F"; echo
+  # make validate's section: made again from its tables, or kept when they are not here
+  if [ -s out/validate/dt_study.md ] || [ -s out/validate/res_study.md ]; then bash tools/convergence_md.sh
+  else bash tools/md_section.sh get VALIDATION.md "Convergence in dt and h"; fi; } >> VALIDATION.md.tmp
 if [ -s VALIDATION.rheology.tmp ]; then { echo; cat VALIDATION.rheology.tmp; } >> VALIDATION.md.tmp; fi
 rm -f VALIDATION.rheology.tmp
 # the whole make paper's wall time (SKIP_RUNS=1: the one of the last full run)
