@@ -155,8 +155,13 @@ pl() { local out="" k=0 w
   for w in 10 20 40; do k=$((k + 1)); out+="\"< awk '\$1 == $w' $O/rheology.dat\" using $1:$2 with $3 pt $((4 + k)) ps 1.5 lc $k title \"2-D, W = $w um\", "; done
   k=0; [ $# -ge 4 ] && for w in 10 20 40; do k=$((k + 1)); out+="$4($w, x) with lines dt 2 lc $k title \"$5 = $w um\", "; done
   echo "${out%, }"; }
-snap=$(ls -d "$O"/rh_40_0.45 "$O"/rh_40_0.45.s* 2>/dev/null | sort -V | tail -1)
-[ -n "$snap" ] && [ -s "$snap/final.png" ] && cp "$snap/final.png" "$F/rheology_snapshot.png"
+# the picture: the last finished segment of the 40 um channel at Hct 0.45, and its time
+snap=$(for d in "$O"/rh_40_0.45 "$O"/rh_40_0.45.s*; do [ -s "$d/done" ] && echo "$d"; done | sort -V | tail -1)
+snap_ms="?"
+if [ -n "$snap" ] && [ -s "$snap/final.png" ]; then
+  cp "$snap/final.png" "$F/rheology_snapshot.png"
+  snap_ms=$(awk -F, '$1 == "t" { printf "%g", 1e3 * $2 }' "$snap/summary.csv")
+fi
 if command -v gnuplot > /dev/null && [ -s "$O/rheology.dat" ]; then
   gnuplot <<GP 2> "$O/rheology_gnuplot.log"
 eta45(D) = 220 * exp(-1.3 * D) + 3.2 - 2.44 * exp(-0.06 * D ** 0.645)
@@ -229,26 +234,26 @@ widths in every channel: 12 in 50 ms, 62 in 250 ms; Chien, Gompper & Fedosov fin
 widths are needed for a converged suspension. The 10 um channels, run to 250 ms, have
 developed at Hct 0.1 to 0.3 (mu_app drifts by 0.04 or less, the layers by 0.1 um or less), and
 so have the 20 um channels at Hct 0.1 and 0.2 (mu_app drifts of 0.007 or less). At Hct 0.45
-mu_app was still falling at 250 ms in the 10 and 20 um channels (drifts of -0.13 and -0.12: a
-slow rearrangement of the dense core) and at 150 ms in the 40 um one (-0.26); the 40 um
-channels at Hct 0.2 and 0.3 (150 ms) drift by -0.02 and -0.04 but their layers still grow by
-0.4-0.6 um, and the 40 um channel at Hct 0.1 has run 50 ms only. These are upper values: between
+mu_app was still falling at 250 ms in the 10, 20 and 40 um channels (drifts of -0.13, -0.12
+and -0.135: a slow rearrangement of the dense core; the 40 um one gave 2.45 at 150 ms); the 40 um
+channels at Hct 0.3, 0.2 and 0.1 (250 ms) drift by -0.029, -0.005 and -0.012 in mu_app, but
+their layers still grow by +0.36, +0.67 and +0.31 um. These are upper values: between
 50 and 250 ms mu_app fell from 2.17 to 1.68 (10 um, Hct 0.45), from 2.21 to 1.89 (20 um, Hct
 0.45) and from 1.29 to 1.11 (20 um, Hct 0.2). The chains continue from their checkpoints (make
 rheology with T_END=0.25).
 
 What agrees with the published results: the apparent viscosity rises with the haematocrit in
-every channel, and with the width at Hct 0.3 and 0.45 (Hct 0.3: 1.21, 1.32, 1.50 at 10, 20,
-40 um; Hct 0.45: 1.68, 1.89, 2.45), the Fahraeus-Lindqvist effect; the tube haematocrit lies
+every channel, and with the width at Hct 0.3 and 0.45 (Hct 0.3: 1.21, 1.32, 1.44 at 10, 20,
+40 um; Hct 0.45: 1.68, 1.89, 2.26), the Fahraeus-Lindqvist effect; the tube haematocrit lies
 below the discharge haematocrit (the Fahraeus effect, H_T/H_D < 1) and the ratio rises towards
 1 with the haematocrit; the cell-free layer thins as the haematocrit rises (10 um: 3.3 um at
-Hct 0.1 and 0.2, 2.8 at 0.3, 1.7 at 0.45; 40 um: 7.7, 4.7, 2.3 um at Hct 0.2, 0.3, 0.45): the
+Hct 0.1 and 0.2, 2.8 at 0.3, 1.7 at 0.45; 40 um: 8.4, 5.4, 2.6 um at Hct 0.2, 0.3, 0.45): the
 trends of Pries et al.'s in-vitro fits and of the simulations of Fedosov, Caswell, Popel &
 Karniadakis (Microcirculation 17, 2010). In value, the developed 10 um runs lie close to the
 tubes' band (mu_app 1.11, 1.15, 1.21, 1.68 at Hct 0.1-0.45 against 1.06, 1.14, 1.24, 1.43 at
-their H_D), the 20 and 40 um ones at Hct 0.1-0.3 0.07-0.14 below it (20 um: 1.03, 1.11, 1.32
-against 1.11, 1.25, 1.40; 40 um: 1.23, 1.50 against 1.35, 1.57), and the not yet developed
-Hct 0.45 runs above it (1.89 against 1.72 at 20 um, 2.45 against 2.00 at 40 um). What does
+their H_D), the 20 and 40 um ones at Hct 0.1-0.3 0.07-0.17 below it (20 um: 1.03, 1.11, 1.32
+against 1.11, 1.25, 1.40; 40 um: 1.20, 1.44 against 1.37, 1.59), and the not yet developed
+Hct 0.45 runs above it (1.89 against 1.72 at 20 um, 2.26 against 2.03 at 40 um). What does
 not follow the tubes: at Hct 0.1 and 0.2 the developed 20 um runs lie below the 10 um ones
 (1.03 against 1.11, 1.11 against 1.15), the width trend reversed; the 10 um channel holds
 only 3 (Hct 0.1) and 6 (Hct 0.2) cells, each 7.5 um long and 2.6 um thick at rest, so
@@ -272,7 +277,7 @@ At this shear rate contact acts only in the densest suspensions: at Hct 0.45 the
 come within its range (0.139 um, the larger of h and 0.6 of the node spacing), and without it
 to a third of h in 50 ms, with mu_app unchanged to 0.4 %; at Hct 0.2 and 0.3 the 10 and 20
 um runs keep every two membranes 0.2-0.3 um apart, beyond the range (rheology.csv's min_gap).
-![the 40 um channel at Hct 0.45 after 50 ms: |u| with the membranes](figures/rheology_snapshot.png)
+![the 40 um channel at Hct 0.45 after $snap_ms ms: |u| with the membranes](figures/rheology_snapshot.png)
 
 ![apparent viscosity against discharge haematocrit](figures/rheology_viscosity.png)
 
