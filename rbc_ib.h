@@ -1417,7 +1417,7 @@ static void rbc__bfly(int p, double *const *in, double *const *out, const double
     }
 }
 
-#define RBC__FFT_FUSE_TEMP 2048 /* doubles on the stack for the fused last two passes */
+#define RBC__FFT_FUSE_TEMP 2048 /* doubles on the stack for a pair of fused passes (rbc__fft_pair) */
 static int rbc__fft_own_bfly(int p) { return p <= 5 || p == 8; }
 
 /* Two consecutive passes st, st + 1 (radices p1, p2; stride s, the product
@@ -1436,7 +1436,7 @@ static void rbc__fft_pair(const rbc__fft *f, int st, double *src, double *out, i
     double T[RBC__FFT_FUSE_TEMP];
     double *in[8], *o[8];
     const int p1 = f->radix[st], p2 = f->radix[st + 1];
-    int s = 1, k, q, pp2, r, b;
+    int s = 1, k, q, pp2, r, r2, b;
     const double *tw1 = f->cs + f->off[st], *tw2 = f->cs + f->off[st + 1];
     const size_t el = (size_t)2 * ld, et = (size_t)2 * m;
     int ms1, ms2;
@@ -1444,11 +1444,11 @@ static void rbc__fft_pair(const rbc__fft *f, int st, double *src, double *out, i
     ms1 = f->n / s / p1, ms2 = ms1 / p2;
     for (q = 0; q < s; ++q)
         for (pp2 = 0; pp2 < ms2; ++pp2) {
-            for (k = 0; k < p2; ++k) { /* pass st, pp = pp2 + k ms2 */
-                const int pp = pp2 + k * ms2;
+            for (r2 = 0; r2 < p2; ++r2) { /* pass st, pp = pp2 + r2 ms2 */
+                const int pp = pp2 + r2 * ms2;
                 for (r = 0; r < p1; ++r) {
                     in[r] = src + el * (size_t)(q + s * (pp + r * ms1));
-                    o[r] = T + et * (size_t)(p1 * k + r);
+                    o[r] = T + et * (size_t)(p1 * r2 + r);
                 }
                 rbc__bfly(p1, in, o, tw1 + 2 * pp * (p1 - 1), sg, m, ld, m);
             }
@@ -2910,6 +2910,14 @@ typedef struct rbc__diff_job {
     double alpha, mu, h2, on, gxb, gyb;
 } rbc__diff_job;
 
+/* row block b of JB rows: its first interior row j0 (from 0) and its jb rows */
+static int rbc__diff_block(int m, int b, int JB, int *jb)
+{
+    const int j0 = b * JB;
+    *jb = m - j0 < JB ? m - j0 : JB;
+    return j0;
+}
+
 /* row blocks b0..b1-1 of JB rows: the right side, the forward FFT, into
    the spectrum */
 RBC__INLINE void rbc__diff_fwd_impl(const rbc__diff_job *d, int b0, int b1, double *work, const int JB)
@@ -2921,7 +2929,8 @@ RBC__INLINE void rbc__diff_fwd_impl(const rbc__diff_job *d, int b0, int b1, doub
     double *A = work, *Bs = work + (size_t)2 * JB * nx; /* block and its scratch */
     int i, j, b;
     for (b = b0; b < b1; ++b) {
-        const int j0 = b * JB, jb = m - j0 < JB ? m - j0 : JB;
+        int jb;
+        const int j0 = rbc__diff_block(m, b, JB, &jb);
         double wall[RBC__DIFF_BLOCK];
         const size_t r0 = (size_t)(j0 + 1) * nx; /* first grid row of the block */
         for (j = 0; j < JB; ++j) {
@@ -2984,7 +2993,8 @@ RBC__INLINE void rbc__diff_inv_impl(const rbc__diff_job *d, int b0, int b1, doub
     double *A = work, *Bs = work + (size_t)2 * JB * nx;
     int i, j, b;
     for (b = b0; b < b1; ++b) {
-        const int j0 = b * JB, jb = m - j0 < JB ? m - j0 : JB;
+        int jb;
+        const int j0 = rbc__diff_block(m, b, JB, &jb);
         const double *RBC__RESTRICT X;
         double *RBC__RESTRICT u = d->ou + (size_t)(j0 + 1) * nx, *RBC__RESTRICT v = d->ov + (size_t)(j0 + 1) * nx;
         rbc__spec_to_block(f->zbuf[0] + (size_t)2 * nx * j0, A, nx, jb, JB);
@@ -3029,15 +3039,15 @@ static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv
     d.su = homog ? fx : su, d.sv = homog ? fy : sv; /* homogeneous: read, times alpha = 0 */
     d.fx = fx, d.fy = fy, d.ou = ou, d.ov = ov;
     if (f->ntask <= 1) { /* one task: the sweeps fused into the row blocks */
-        int b;
+        int b, jb, j0;
         for (b = 0; b < nblock; ++b) {
-            const int j0 = b * f->diff_jb, j1 = j0 + f->diff_jb < m ? j0 + f->diff_jb : m;
+            j0 = rbc__diff_block(m, b, f->diff_jb, &jb);
             rbc__diff_fwd_blocks(&d, b, b + 1, f->task_work);
-            rbc__ldl_forward(j0, j1, f->nx, f->nx, d.mu, f->zbuf[0], f->diff_invd);
+            rbc__ldl_forward(j0, j0 + jb, f->nx, f->nx, d.mu, f->zbuf[0], f->diff_invd);
         }
         for (b = nblock - 1; b >= 0; --b) {
-            const int j0 = b * f->diff_jb, j1 = j0 + f->diff_jb < m ? j0 + f->diff_jb : m;
-            rbc__ldl_backward(j0, j1, m, f->nx, f->nx, d.mu, f->zbuf[0], f->diff_invd);
+            j0 = rbc__diff_block(m, b, f->diff_jb, &jb);
+            rbc__ldl_backward(j0, j0 + jb, m, f->nx, f->nx, d.mu, f->zbuf[0], f->diff_invd);
             rbc__diff_inv_blocks(&d, b, b + 1, f->task_work);
         }
         return RBC_SUCCESS;
@@ -6769,6 +6779,11 @@ static void rbc__contact_gather(const rbc_sim *s, rbc__contact *c, int proposal)
     for (k = 0; k < ntot; ++k) c->order[c->cursor[c->bin[k]]++] = k; /* stable: node order within a bin */
 }
 
+/* the occupied bins in increasing order, from the bin-sorted nodes (far
+   fewer than the bins, of side ~ h; an empty one adds nothing):
+   for (k = rbc__occupied_bin(c, 0, n); k >= 0; k = rbc__occupied_bin(c, c->start[k + 1], n)) */
+static int rbc__occupied_bin(const rbc__contact *c, int first, int n) { return first < n ? c->bin[c->order[first]] : -1; }
+
 /* bin k's partners, each pair of bins once: itself, then the forward
    neighbours (right, up, up-right, up-left; periodic in x, nbx 1 or >= 3) */
 static int rbc__bin_partners(const rbc__contact *c, int k, int *nb)
@@ -6792,16 +6807,12 @@ static int rbc__sim_contact(rbc_sim *s)
     rbc__contact *c = &s->ct;
     const double L = s->grid.length, H = s->grid.height, r0 = rbc__contact_range(s);
     const double D = s->cfg.contact_energy, beta = s->cfg.contact_steepness / r0;
-    int bi, i, k = 0, q, m, part[5], ntot = 0, rc;
+    int bi, i, k, q, m, part[5], ntot = 0, rc;
     for (bi = 0; bi < s->nbody; ++bi) ntot += s->bodies[bi].n;
     if ((rc = rbc__contact_alloc(s, ntot)) != RBC_SUCCESS) return rc;
     rbc__contact_gather(s, c, 1);
-    /* the occupied bins in increasing order, found from the sorted nodes
-       (there are far more bins than nodes: side ~ h); empty ones add nothing */
-    for (i = 0; i < ntot; i = c->start[k + 1]) {
-        k = c->bin[c->order[i]];
+    for (k = rbc__occupied_bin(c, 0, ntot); k >= 0; k = rbc__occupied_bin(c, c->start[k + 1], ntot))
         for (m = rbc__bin_partners(c, k, part), q = 0; q < m; ++q) rbc__contact_bins(c, k, part[q], L, D, beta, r0);
-    }
     for (k = 0; k < ntot; ++k) { /* the walls */
         double fr;
         if (c->y[k] < r0) c->e[k] += rbc__contact_pair(D, beta, r0, c->y[k], &fr), c->fy[k] += fr;
@@ -6824,7 +6835,7 @@ RBC_IB_DEF int rbc_sim_min_gap(const rbc_sim *s, double range, double *gap, int 
     rbc__contact c;
     rbc__mem mem;
     double best2;
-    int ntot = 0, bi, k = 0, q, m, part[5], p, r, first;
+    int ntot = 0, bi, k, q, m, part[5], p, r;
     if (gap) *gap = NAN;
     if (body_a) *body_a = -1;
     if (body_b) *body_b = -1;
@@ -6846,8 +6857,8 @@ RBC_IB_DEF int rbc_sim_min_gap(const rbc_sim *s, double range, double *gap, int 
     c.y = c.x + ntot + 1, c.fx = c.y + ntot + 1, c.fy = c.fx + ntot + 1, c.e = c.fy + ntot + 1;
     rbc__contact_gather(s, &c, 0);
     best2 = range * range;
-    for (first = 0; first < ntot; first = c.start[k + 1]) /* the occupied bins, in order */
-        for (k = c.bin[c.order[first]], m = rbc__bin_partners(&c, k, part), q = 0; q < m; ++q)
+    for (k = rbc__occupied_bin(&c, 0, ntot); k >= 0; k = rbc__occupied_bin(&c, c.start[k + 1], ntot))
+        for (m = rbc__bin_partners(&c, k, part), q = 0; q < m; ++q)
             for (p = c.start[k]; p < c.start[k + 1]; ++p)
                 for (r = part[q] == k ? p + 1 : c.start[part[q]]; r < c.start[part[q] + 1]; ++r) {
                     const int i = c.order[p], j = c.order[r];
@@ -8978,8 +8989,9 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
             tridiagonal sweeps run inside its FFT row blocks; the pressure
             gradient makes its triangle values row by row (no q arrays);
             the projection copies u into u' inside the divergence; the
-            FFT's last two passes run as one; contact visits only the
-            occupied bins (it visited every bin, ~h wide).
+            FFT's last two passes, and with four or more its first two,
+            run as one sweep each; contact visits only the occupied bins
+            (it visited every bin, ~h wide).
      0.2.0  the Lie step as named stages with one force hook (rbc_fluid_step
             and rbc_sim_step share it); immersed bodies behind a per-kind
             table (the membrane the first kind); checkpoint version 2 (kind
