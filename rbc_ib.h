@@ -1529,7 +1529,8 @@ static double *rbc__fft_run_pp(const rbc__fft *f, double *x, double *y, int m, i
                 /* any other (prime) factor: the direct length-p DFT */
                 for (t = 0; t < p; ++t) {
                     double *o = dst + el * (size_t)(q + s * (p * pp + t));
-                    memset(o, 0, el * sizeof(double));
+                    memset(o, 0, (size_t)m * sizeof(double)); /* the m values only: a row of ld */
+                    memset(o + ld, 0, (size_t)m * sizeof(double)); /* may hold other tasks' columns */
                     for (r = 0; r < p; ++r) {
                         const double *a = src + el * (size_t)(q + s * (pp + r * ms));
                         const long e = ((long)r * t) % p;
@@ -9081,7 +9082,13 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
             pivots reach their floating-point fixed point (~150 rows at
             the paper's h and dt, whatever ny; later rows read the last),
             and neither fast factorization keeps its LAPACK band after
-            copying it out (5120^2: 4225 MB against 4630 MB).
+            copying it out (5120^2: 4225 MB against 4630 MB). Fixed: a
+            grid whose nx/2 has a prime factor of 7 or more (nx = 28, 56,
+            82, ...) and ny >= 32 got a wrong pressure (velocity off by
+            tens of per cent): the direct length-p DFT cleared whole rows
+            of the pressure solve's buffers, which hold every row group's
+            columns (on several tasks, a race). The grids of the studies
+            (nx/2 of 2, 3 and 5 alone) were not affected.
      0.2.0  the Lie step as named stages with one force hook (rbc_fluid_step
             and rbc_sim_step share it); immersed bodies behind a per-kind
             table (the membrane the first kind); checkpoint version 2 (kind

@@ -106,5 +106,54 @@ static void test_fft_fused_bits(void)
     }
 }
 
+/* A batch of m in rows of ld > m (the pressure solve's row groups, side by
+   side in one buffer) touches only its m columns, in x and in the scratch y,
+   and gives the bits of the same batch packed (ld = m). Lengths with every
+   butterfly, the direct DFT among them (7, 14 = 2 x 7, 82 = 2 x 41), whose
+   clearing of a whole row once wiped the columns beside it. */
+static void test_fft_columns(void)
+{
+    static const int lengths[] = {7, 14, 28, 40, 82, 160, 640};
+    const int m = 5, ld = 13, c0 = 4; /* the batch: columns c0 .. c0 + m - 1 of ld */
+    rbc__mem mem;
+    unsigned long long seed = 9;
+    size_t li;
+    memset(&mem, 0, sizeof mem);
+    for (li = 0; li < sizeof lengths / sizeof lengths[0]; ++li) {
+        const int n = lengths[li];
+        const size_t len = (size_t)2 * ld * n, plen = (size_t)2 * m * n;
+        rbc__fft f;
+        double *x = (double *)malloc(sizeof(double) * len), *y = (double *)malloc(sizeof(double) * len);
+        double *px = (double *)malloc(sizeof(double) * plen), *py = (double *)malloc(sizeof(double) * plen);
+        int k, b, inv, kept = 1, same = 1;
+        CHECK(rbc__fft_init(&f, n, &mem) == RBC_SUCCESS, "init n=%d", n);
+        for (inv = 0; inv < 2; ++inv) {
+            const double *r, *pr;
+            for (k = 0; k < (int)len; ++k) x[k] = y[k] = -1000.0 - k; /* the other columns' values */
+            for (k = 0; k < n; ++k)
+                for (b = 0; b < m; ++b) {
+                    const double re = test_rand(&seed), im = test_rand(&seed);
+                    x[(size_t)2 * ld * k + c0 + b] = px[(size_t)2 * m * k + b] = re;
+                    x[(size_t)2 * ld * k + ld + c0 + b] = px[(size_t)2 * m * k + m + b] = im;
+                }
+            r = rbc__fft_run_pp(&f, x + c0, y + c0, m, ld, inv);
+            pr = rbc__fft_run_pp(&f, px, py, m, m, inv);
+            for (k = 0; k < (int)len; ++k) {
+                const int col = k % ld;
+                if (col < c0 || col >= c0 + m) kept &= x[k] == -1000.0 - k && y[k] == -1000.0 - k;
+            }
+            for (k = 0; k < n; ++k)
+                for (b = 0; b < m; ++b)
+                    same &= memcmp(&r[(size_t)2 * ld * k + b], &pr[(size_t)2 * m * k + b], sizeof(double)) == 0 &&
+                            memcmp(&r[(size_t)2 * ld * k + ld + b], &pr[(size_t)2 * m * k + m + b], sizeof(double)) == 0;
+        }
+        CHECK(kept, "n=%d: the transform wrote outside its m columns", n);
+        CHECK(same, "n=%d: rows of ld > m give other bits than packed rows", n);
+        rbc__fft_free(&f, &mem);
+        free(x), free(y), free(px), free(py);
+    }
+}
+
 #define FFT_TESTS {"fft: mixed radix equals the direct DFT", test_fft_matches_dft}, \
-    {"fft: passes fused in pairs give the bits of single passes", test_fft_fused_bits},
+    {"fft: passes fused in pairs give the bits of single passes", test_fft_fused_bits}, \
+    {"fft: a batch in wider rows touches only its own columns", test_fft_columns},

@@ -629,10 +629,11 @@ static void test_shift_invariance(void)
     rbc_fluid_destroy(b);
 }
 
-/* The FFT solver and the banded reference solve the same discrete problems. */
-static void test_fast_vs_reference(void)
+/* The FFT solver and the banded reference solve the same discrete problems,
+   on nx x ny with the fast solver on `threads` tasks. */
+static void fast_vs_reference(int nx, int ny, int threads)
 {
-    rbc_fluid_config c = small_config(30, 20, 0.5e-6);
+    rbc_fluid_config c = small_config(nx, ny, 0.5e-6);
     rbc_fluid *a, *b;
     double eu = 0, ep = 0;
     int n, k;
@@ -640,9 +641,11 @@ static void test_fast_vs_reference(void)
     c.wall_speed_bottom = 0.01;
     c.wall_speed_top = -0.005;
     c.body_force_x = 2e6;
-    c.body_force_y = -7e5; /* ny - 1 = 19: the fast solve's last block is partial */
+    c.body_force_y = -7e5;
+    c.threads = threads;
     a = make_fluid(&c);
     c.solver = RBC_SOLVER_BANDED;
+    c.threads = 1;
     b = make_fluid(&c);
     if (!a || !b) return;
     random_velocity(a, 29, 0.01);
@@ -658,18 +661,29 @@ static void test_fast_vs_reference(void)
             eu = fmax(eu, fmax(fabs(a->u[k] - b->u[k]), fabs(a->v[k] - b->v[k])) / max_abs(a->u, a->nnode));
         for (k = 0; k < a->ncnode; ++k) ep = fmax(ep, fabs(a->p[k] - b->p[k]) / max_abs(a->p, a->ncnode));
     }
-    NOTE("fast vs reference: velocity %.2e, pressure %.2e (relative)", eu, ep);
+    NOTE("fast (%d tasks) vs reference, %d x %d: velocity %.2e, pressure %.2e (relative)", threads, nx, ny, eu, ep);
     /* the same discrete problems solved two ways: round-off only. Velocity
        (measured 3.8e-15): 1e-13. The pressure is psi of a Poisson problem
        whose condition number grows as ncx^2 ~ 200, times rho h^2/dt
        (measured 8.8e-14): 1e-12. A factor wrong by 1e-8 in one Fourier
        mode of either solve is caught. */
-    CHECK(eu <= 1e-13, "velocity differs by %.3g", eu);
-    CHECK(ep <= 1e-12, "pressure differs by %.3g", ep);
+    CHECK(eu <= 1e-13, "%d x %d, %d tasks: velocity differs by %.3g", nx, ny, threads, eu);
+    CHECK(ep <= 1e-12, "%d x %d, %d tasks: pressure differs by %.3g", nx, ny, threads, ep);
     rbc_fluid_destroy(a);
     rbc_fluid_destroy(b);
 }
 
+/* 30 x 20: ny - 1 = 19, the diffusion's last block partial. 28 x 40: the
+   radix 7 of nx = 4 x 7 and ncx = 2 x 7 takes the direct length-p DFT, and
+   ncy = 21 makes two row groups of the pressure solve, which share its
+   buffers (a DFT that cleared a whole buffer row once wiped the other
+   group's columns), on one task and on three. */
+static void test_fast_vs_reference(void)
+{
+    fast_vs_reference(30, 20, 1);
+    fast_vs_reference(28, 40, 1);
+    fast_vs_reference(28, 40, 3);
+}
 
 /* The all-modes sweeps on the stored factors solve each mode's system:
    for random right-hand sides b, the residual of the system built here from
