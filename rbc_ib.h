@@ -1577,13 +1577,16 @@ static double *rbc__fft_run_pp(const rbc__fft *f, double *x, double *y, int m, i
    2 nk (x) and nk (factors) apart, the kn modes from the pointers on:
        y_J = (b_J - conj(u1_J) y_{J-1} - conj(u2_J) y_{J-2}) / U_JJ
        x_J = (y_J - u1_{J+1} x_{J+1} - u2_{J+2} x_{J+2}) / U_JJ            */
-static void rbc__chol5_sweep_modes(int n, int nk, int kn, double *RBC__RESTRICT x, const double *RBC__RESTRICT u1r,
-                                   const double *RBC__RESTRICT u1i, const double *RBC__RESTRICT u2r,
-                                   const double *RBC__RESTRICT u2i, const double *RBC__RESTRICT invd)
+/* The forward sweep over the rows J0 <= J < J1 (the rows below J0 swept
+   before), and the backward one over J1 > J >= J0 of the n rows (the rows
+   from J1 on swept before): a solve may run in row groups, the same bits. */
+static void rbc__chol5_forward(int J0, int J1, int nk, int kn, double *RBC__RESTRICT x, const double *RBC__RESTRICT u1r,
+                               const double *RBC__RESTRICT u1i, const double *RBC__RESTRICT u2r,
+                               const double *RBC__RESTRICT u2i, const double *RBC__RESTRICT invd)
 {
     const size_t row = (size_t)2 * nk;
     int J, k;
-    for (J = 0; J < n; ++J) {
+    for (J = J0; J < J1; ++J) {
         double *xr = x + row * J, *xi = xr + nk;
         const double *id = invd + (size_t)nk * J;
         if (J >= 2) {
@@ -1613,7 +1616,16 @@ static void rbc__chol5_sweep_modes(int n, int nk, int kn, double *RBC__RESTRICT 
             }
         }
     }
-    for (J = n - 1; J >= 0; --J) {
+}
+
+static void rbc__chol5_backward(int J0, int J1, int n, int nk, int kn, double *RBC__RESTRICT x,
+                                const double *RBC__RESTRICT u1r, const double *RBC__RESTRICT u1i,
+                                const double *RBC__RESTRICT u2r, const double *RBC__RESTRICT u2i,
+                                const double *RBC__RESTRICT invd)
+{
+    const size_t row = (size_t)2 * nk;
+    int J, k;
+    for (J = J1 - 1; J >= J0; --J) {
         double *xr = x + row * J, *xi = xr + nk;
         const double *id = invd + (size_t)nk * J;
         if (J + 2 < n) {
@@ -1643,6 +1655,15 @@ static void rbc__chol5_sweep_modes(int n, int nk, int kn, double *RBC__RESTRICT 
             }
         }
     }
+}
+
+/* both sweeps over all n rows */
+static void rbc__chol5_sweep_modes(int n, int nk, int kn, double *RBC__RESTRICT x, const double *RBC__RESTRICT u1r,
+                                   const double *RBC__RESTRICT u1i, const double *RBC__RESTRICT u2r,
+                                   const double *RBC__RESTRICT u2i, const double *RBC__RESTRICT invd)
+{
+    rbc__chol5_forward(0, n, nk, kn, x, u1r, u1i, u2r, u2i, invd);
+    rbc__chol5_backward(0, n, n, nk, kn, x, u1r, u1i, u2r, u2i, invd);
 }
 
 /* >>fluid ----------------------------------------------------------------
@@ -2353,11 +2374,77 @@ static void rbc__proj_inv_rows(void *ctx, int g0, int g1, double *work)
     }
 }
 
+/* One task: the sweeps inside the row groups, as the diffusion's blocks
+   (>>diffusion). Group by group upwards: the rows' forward DFT in a group
+   buffer G [I][re/im][j] (of RBC__PROJ_ROWS j), its modes k <= ncx/2 moved
+   to the spectrum S [J][re/im][k], swept forward; then group by group
+   downwards: swept backward, back into G (with the conjugate modes), the
+   inverse DFT, out. Every number sees the same operations as on the three
+   stages above (the same bits); the spectrum crosses the cache twice, not
+   six times. */
+static void rbc__proj_solve_grouped(rbc_fluid *f, double *psi)
+{
+    const int ncx = f->ncx, ncy = f->ncy, nmode = ncx / 2 + 1, R = RBC__PROJ_ROWS;
+    const int nrow = (ncy + R - 1) / R;
+    const size_t row = (size_t)2 * nmode;
+    double *G = f->task_work, *Gs = G + (size_t)2 * R * ncx, *S = f->zbuf[0];
+    const double *u1r = f->proj_u, *u1i = u1r + f->proj_ustride, *u2r = u1i + f->proj_ustride,
+                 *u2i = u2r + f->proj_ustride;
+    int g, I, j, k;
+    for (g = 0; g < nrow; ++g) {
+        int Jn;
+        const int J0 = rbc__proj_group(ncy, g, &Jn);
+        const double *r;
+        for (I = 0; I < ncx; ++I)
+            for (j = 0; j < Jn; ++j) {
+                G[(size_t)2 * R * I + j] = psi[(J0 + j) * ncx + I];
+                G[(size_t)2 * R * I + R + j] = 0.0;
+            }
+        r = rbc__fft_run_pp(&f->fft_coarse, G, Gs, Jn, R, 0);
+        for (j = 0; j < Jn; ++j) {
+            double *sr = S + row * (J0 + j), *si = sr + nmode;
+            for (k = 0; k < nmode; ++k) {
+                sr[k] = r[(size_t)2 * R * k + j];
+                si[k] = r[(size_t)2 * R * k + R + j];
+            }
+        }
+        if (J0 == 0) S[0] = S[nmode] = 0.0; /* mode 0, the pinned node */
+        rbc__chol5_forward(J0, J0 + Jn, nmode, nmode, S, u1r, u1i, u2r, u2i, f->proj_invd);
+    }
+    for (g = nrow - 1; g >= 0; --g) {
+        int Jn;
+        const int J0 = rbc__proj_group(ncy, g, &Jn);
+        const double *r;
+        rbc__chol5_backward(J0, J0 + Jn, ncy, nmode, nmode, S, u1r, u1i, u2r, u2i, f->proj_invd);
+        for (k = 0; k < nmode; ++k) {
+            double *zr = G + (size_t)2 * R * k, *zi = zr + R;
+            for (j = 0; j < Jn; ++j) {
+                zr[j] = S[row * (J0 + j) + k];
+                zi[j] = S[row * (J0 + j) + nmode + k];
+            }
+            if (k >= 1 && ncx - k >= nmode) { /* mode ncx - k is the conjugate */
+                double *cr = G + (size_t)2 * R * (ncx - k), *ci = cr + R;
+                for (j = 0; j < Jn; ++j) {
+                    cr[j] = zr[j];
+                    ci[j] = -zi[j];
+                }
+            }
+        }
+        r = rbc__fft_run_pp(&f->fft_coarse, G, Gs, Jn, R, 1);
+        for (j = 0; j < Jn; ++j)
+            for (I = 0; I < ncx; ++I) psi[(J0 + j) * ncx + I] = r[(size_t)2 * R * I + j] / ncx;
+    }
+}
+
 static int rbc__proj_solve_fast(rbc_fluid *f, double *rhs_psi)
 {
     const int ncy = f->ncy, nmode = f->ncx / 2 + 1;
     const int nrow = (ncy + RBC__PROJ_ROWS - 1) / RBC__PROJ_ROWS;
     rbc__proj_job q;
+    if (f->ntask <= 1) {
+        rbc__proj_solve_grouped(f, rhs_psi);
+        return RBC_SUCCESS;
+    }
     q.f = f, q.psi = rhs_psi;
     /* the spectrum lands in zbuf[0] after an even number of passes, else in [1] */
     q.a = f->fft_coarse.nstages % 2 ? f->zbuf[1] : f->zbuf[0];
@@ -9072,7 +9159,8 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
             blocks of rows and groups of 16 modes; every result is
             bit-identical to before (tests/reference.sh). Fewer passes
             over the fields, the same bits: on one task the diffusion's
-            tridiagonal sweeps run inside its FFT row blocks; the pressure
+            tridiagonal sweeps run inside its FFT row blocks, and the
+            pressure solve's inside its row groups; the pressure
             gradient makes its triangle values row by row (no q arrays);
             the projection copies u into u' inside the divergence; the
             FFT's last two passes, and with four or more its first two,
