@@ -911,8 +911,10 @@ int lstat(const char *path, struct stat *buf);
 #endif
 #if defined(__GNUC__) || defined(__clang__)
 #define RBC__INLINE static inline __attribute__((always_inline))
+#define RBC__PREFETCH(p) __builtin_prefetch(p) /* a hint: no effect on any result */
 #else
 #define RBC__INLINE static inline
+#define RBC__PREFETCH(p) ((void)0)
 #endif
 /* The loops marked RBC__IVDEP read and write distinct rows (of one buffer or
    of several) element by element: no iteration depends on another. Saying so lets the
@@ -3122,6 +3124,13 @@ RBC__INLINE void rbc__diff_fwd_impl(const rbc__diff_job *d, int b0, int b1, doub
                 const double *RBC__RESTRICT fxr = fx + c, *RBC__RESTRICT fyr = fy + c;
                 const double wj = wall[j];
                 double *RBC__RESTRICT a = A + j;
+                if (ie < nx) { /* the next tile's lines of this row, while the row streams */
+                    int l;
+                    for (l = 0; l < RBC__RHS_TILE && ie + l < nx; l += 8) {
+                        RBC__PREFETCH(sur + ie + l), RBC__PREFETCH(svr + ie + l);
+                        RBC__PREFETCH(fxr + ie + l), RBC__PREFETCH(fyr + ie + l);
+                    }
+                }
                 for (i = ib; i < ie; ++i) {
                     a[(size_t)2 * JB * i] = alpha * sur[i] + h2 * fxr[i] + wj;
                     a[(size_t)2 * JB * i + JB] = alpha * svr[i] + h2 * fyr[i] + gyb;
