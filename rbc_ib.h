@@ -1959,15 +1959,13 @@ typedef struct rbc__div_job {
     const rbc_fluid *f;
     const double *u, *v;   /* the field's interior rows */
     const double *wu, *wv; /* its wall rows */
-    double *cu, *cv;       /* NULL, or where the interior rows are copied to */
     double *d;
 } rbc__div_job;
 
-/* Square rows J0..J1-1; with a copy (cu), fine rows 2 J0 .. 2 J1 - 1
-   (interior ones) are copied from (u, v) to (cu, cv) on the way, so the
-   projection needs no copy pass of its own. The squares read the interior
-   rows from (u, v) and the wall rows 0 and ny from (wu, wv), so no task
-   writes a row that another task reads. */
+/* Square rows J0..J1-1. The squares read the interior rows from (u, v)
+   and the wall rows 0 and ny from (wu, wv): the projection reads u^n's
+   interior and u~'s walls without a copy (its gradient pass writes
+   u' = u~ - B0^T psi from u^n's rows). */
 static void rbc__div_square_rows(void *ctx, int J0, int J1, double *work)
 {
     const rbc__div_job *q = (const rbc__div_job *)ctx;
@@ -1982,10 +1980,6 @@ static void rbc__div_square_rows(void *ctx, int J0, int J1, double *work)
             const int wall = 2 * J + r == 0 || 2 * J + r == ny;
             ur[r] = (wall ? q->wu : q->u) + o;
             vr[r] = (wall ? q->wv : q->v) + o;
-            if (q->cu && r < 2 && !wall) {
-                memcpy(q->cu + o, q->u + o, (size_t)nx * sizeof(double));
-                memcpy(q->cv + o, q->v + o, (size_t)nx * sizeof(double));
-            }
         }
         RBC__IVDEP
         for (I = 0; I < ncx - 1; ++I) rbc__div_square(q->f, ur, vr, q->f->proj_cs, ncs, (size_t)J * ncx + I, I, 0);
@@ -2022,20 +2016,19 @@ static void rbc__div_gather_rows(void *ctx, int J0, int J1, double *work)
     }
 }
 
-/* d = B(u, v) with the interior rows of (u, v) and the wall rows of
-   (wu, wv); cu != NULL: those interior rows copied into (cu, cv) */
+/* d = B(u, v) with the interior rows of (u, v) and the wall rows of (wu, wv) */
 static void rbc__div_rows_of(const rbc_fluid *f, const double *u, const double *v, const double *wu, const double *wv,
-                             double *cu, double *cv, double *d)
+                             double *d)
 {
     rbc__div_job q;
-    q.f = f, q.u = u, q.v = v, q.wu = wu, q.wv = wv, q.cu = cu, q.cv = cv, q.d = d;
+    q.f = f, q.u = u, q.v = v, q.wu = wu, q.wv = wv, q.d = d;
     rbc__parallel(f, f->ncy - 1, rbc__div_square_rows, &q);
     rbc__parallel(f, f->ncy, rbc__div_gather_rows, &q);
 }
 
 static void rbc__apply_div(const rbc_fluid *f, const double *u, const double *v, double *d)
 {
-    rbc__div_rows_of(f, u, v, u, v, NULL, NULL, d);
+    rbc__div_rows_of(f, u, v, u, v, d);
 }
 
 /* (gx, gy) = B^T p at the interior fine nodes (wall rows set to 0): the exact
@@ -2123,7 +2116,7 @@ typedef struct rbc__grad_job {
     const rbc_fluid *f;
     const double *p;
     double *gx, *gy;
-    int subtract;
+    const double *sx, *sy; /* not NULL: (gx, gy) = (sx, sy) - B0^T p (sx may be gx) */
     const double *sfx, *sfy; /* not NULL: the CFL scan of the updated rows, with this force */
 } rbc__grad_job;
 
@@ -2146,13 +2139,14 @@ static void rbc__grad_rows(void *ctx, int b0, int b1, double *work)
     for (j = b0 + 1; j <= b1; ++j) {
         double *RBC__RESTRICT ox = q->gx + (size_t)j * nx, *RBC__RESTRICT oy = q->gy + (size_t)j * nx;
         rbc__grad_qrow(q->p, ncx, j, half_h, L0, U0);
-        if (q->subtract) {
-            ox[0] -= -L0[0] + L0[nx - 1] + U1[nx - 1] - U1[0];
-            oy[0] -= -U0[0] - L0[nx - 1] + L1[nx - 1] + U1[0];
+        if (q->sx) { /* sx may be gx: each element read, then written */
+            const double *sx = q->sx + (size_t)j * nx, *sy = q->sy + (size_t)j * nx;
+            ox[0] = sx[0] - (-L0[0] + L0[nx - 1] + U1[nx - 1] - U1[0]);
+            oy[0] = sy[0] - (-U0[0] - L0[nx - 1] + L1[nx - 1] + U1[0]);
             RBC__IVDEP
             for (i = 1; i < nx; ++i) {
-                ox[i] -= -L0[i] + L0[i - 1] + U1[i - 1] - U1[i];
-                oy[i] -= -U0[i] - L0[i - 1] + L1[i - 1] + U1[i];
+                ox[i] = sx[i] - (-L0[i] + L0[i - 1] + U1[i - 1] - U1[i]);
+                oy[i] = sy[i] - (-U0[i] - L0[i - 1] + L1[i - 1] + U1[i]);
             }
             if (q->sfx) rbc__scan_span(q->gx, q->gy, q->sfx, q->sfy, (size_t)j * nx, (size_t)(j + 1) * nx, &top, &bad);
         } else {
@@ -2175,18 +2169,19 @@ static void rbc__grad_rows(void *ctx, int b0, int b1, double *work)
     }
 }
 
-/* subtract = 0: (gx, gy) = B0^T p; subtract = 1: (gx, gy) -= B0^T p at the
-   interior nodes (the projection's update, without a gradient array);
-   scan (with subtract): the result scanned for the advection's plan. */
-static void rbc__grad_op(const rbc_fluid *f, const double *p, double *gx, double *gy, int subtract, int scan)
+/* sx == NULL: (gx, gy) = B0^T p; else (gx, gy) = (sx, sy) - B0^T p at the
+   interior nodes (the projection's update, without a gradient array; sx
+   may be gx); scan (with sx): the result scanned for the advection's plan. */
+static void rbc__grad_op(const rbc_fluid *f, const double *p, const double *sx, const double *sy, double *gx,
+                         double *gy, int scan)
 {
     const int nx = f->nx, ny = f->ny;
     rbc__grad_job q;
-    q.f = f, q.p = p, q.gx = gx, q.gy = gy, q.subtract = subtract;
+    q.f = f, q.p = p, q.gx = gx, q.gy = gy, q.sx = sx, q.sy = sy;
     q.sfx = scan ? f->fx : NULL, q.sfy = scan ? f->fy : NULL;
     if (scan) rbc__scan_clear(f);
     rbc__parallel(f, ny - 1, rbc__grad_rows, &q);
-    if (!subtract) {
+    if (!sx) {
         memset(gx, 0, (size_t)nx * sizeof(double));
         memset(gy, 0, (size_t)nx * sizeof(double));
         memset(gx + (size_t)ny * nx, 0, (size_t)nx * sizeof(double));
@@ -2196,7 +2191,7 @@ static void rbc__grad_op(const rbc_fluid *f, const double *p, double *gx, double
 
 static void rbc__apply_grad(const rbc_fluid *f, const double *p, double *gx, double *gy)
 {
-    rbc__grad_op(f, p, gx, gy, 0, 0);
+    rbc__grad_op(f, p, NULL, NULL, gx, gy, 0);
 }
 
 /* Probe S = B_0 B_0^T: S is invariant under a shift by one coarse cell in x
@@ -2543,11 +2538,11 @@ static int rbc__project_from(rbc_fluid *f, const double *su, const double *sv, d
         memset(v + (size_t)f->ny * f->nx, 0, (size_t)f->nx * sizeof(double));
     } else
         rbc__set_walls(f, u, v);
-    if (su) rbc__div_rows_of(f, su, sv, u, v, u, v, psi); /* u = su with the walls, on the way */
+    if (su) rbc__div_rows_of(f, su, sv, u, v, psi); /* su's interior rows, u's walls */
     else rbc__apply_div(f, u, v, psi);
     rc = (f->cfg.solver == RBC_SOLVER_FFT) ? rbc__proj_solve_fast(f, psi) : rbc__proj_solve_ref(f, psi);
     if (rc != RBC_SUCCESS) return rc;
-    rbc__grad_op(f, psi, u, v, 1, scan); /* u' = u~ - B0^T psi */
+    rbc__grad_op(f, psi, su ? su : u, su ? sv : v, u, v, scan); /* u' = u~ - B0^T psi */
     return RBC_SUCCESS;
 }
 
@@ -2564,7 +2559,7 @@ static int rbc__project_in_place(rbc_fluid *f, double *u, double *v, double *psi
    advection's plan on the way (rbc__stage_advection_plan, scanned). */
 static int rbc__stage_projection(rbc_fluid *f, int scan)
 {
-    return rbc__project_from(f, f->u, f->v, f->up, f->vp, f->cwork, 0, scan); /* u~ copied in the divergence */
+    return rbc__project_from(f, f->u, f->v, f->up, f->vp, f->cwork, 0, scan); /* u^n read, not copied */
 }
 
 /* p = -(rho h^2/dt) psi (increment 0) or p += it (1), psi (f->cwork)
@@ -4081,7 +4076,7 @@ static int rbc__order2_step(rbc_fluid *f, const rbc__order2_hooks *hk)
     f->msg[0] = 0;
     view.fx = lx, view.fy = ly;
     view.up = wu, view.vp = wv, view.dt = 0.5 * dt;
-    rbc__grad_op(f, f->p, f->o2[2], f->o2[3], 0, 0); /* G p^{n-1/2}, both viscous solves */
+    rbc__grad_op(f, f->p, NULL, NULL, f->o2[2], f->o2[3], 0); /* G p^{n-1/2}, both viscous solves */
     for (k = lo; k < hi; ++k) f->o2[2][k] *= ih2, f->o2[3][k] *= ih2;
     if (hk) { /* (a) the predictor */
         if ((rc = rbc__order2_load(f, hk->spread, ctx, &view)) != RBC_SUCCESS) return rc;
