@@ -662,13 +662,20 @@ static void fast_vs_reference(int nx, int ny, int threads)
         for (k = 0; k < a->ncnode; ++k) ep = fmax(ep, fabs(a->p[k] - b->p[k]) / max_abs(a->p, a->ncnode));
     }
     NOTE("fast (%d tasks) vs reference, %d x %d: velocity %.2e, pressure %.2e (relative)", threads, nx, ny, eu, ep);
-    /* the same discrete problems solved two ways: round-off only. Velocity
-       (measured 3.8e-15): 1e-13. The pressure is psi of a Poisson problem
-       whose condition number grows as ncx^2 ~ 200, times rho h^2/dt
-       (measured 8.8e-14): 1e-12. A factor wrong by 1e-8 in one Fourier
-       mode of either solve is caught. */
-    CHECK(eu <= 1e-13, "%d x %d, %d tasks: velocity differs by %.3g", nx, ny, threads, eu);
-    CHECK(ep <= 1e-12, "%d x %d, %d tasks: pressure differs by %.3g", nx, ny, threads, ep);
+    {
+        /* the same discrete problems solved two ways: round-off only. At
+           30 x 20, velocity (measured 3.9e-15): 1e-13; the pressure is psi
+           of a Poisson problem whose condition number grows as ncx^2 +
+           ncy^2 (15^2 + 11^2 = 346 there), times rho h^2/dt (measured
+           5.6e-14): 1e-12. Both scale with that condition number on larger
+           grids (82 x 66: 8.2 times, measured 7.4e-14 and 1.1e-12). A
+           factor wrong by 1e-8 in one Fourier mode of either solve is
+           caught. */
+        const double ncx = nx / 2, ncy = ny / 2 + 1, cond = (ncx * ncx + ncy * ncy) / 346.0;
+        const double grow = cond > 1 ? cond : 1;
+        CHECK(eu <= 1e-13 * grow, "%d x %d, %d tasks: velocity differs by %.3g", nx, ny, threads, eu);
+        CHECK(ep <= 1e-12 * grow, "%d x %d, %d tasks: pressure differs by %.3g", nx, ny, threads, ep);
+    }
     rbc_fluid_destroy(a);
     rbc_fluid_destroy(b);
 }
@@ -677,12 +684,23 @@ static void fast_vs_reference(int nx, int ny, int threads)
    radix 7 of nx = 4 x 7 and ncx = 2 x 7 takes the direct length-p DFT, and
    ncy = 21 makes two row groups of the pressure solve, which share its
    buffers (a DFT that cleared a whole buffer row once wiped the other
-   group's columns), on one task and on three. */
+   group's columns), on one task and on three. Then grid shapes whose nx
+   and nx/2 take every radix (2, 3, 4, 5, 8, 7, 11, 13, 23, 41 direct)
+   and whose ny makes one pressure row group, two, or three with a last
+   one of 2 rows, on one task and on three (a sweep of 230 shapes in
+   development found nothing more). */
 static void test_fast_vs_reference(void)
 {
+    static const int nxs[] = {10, 22, 26, 46, 56, 82}, nys[] = {4, 34, 66};
+    int a, b;
     fast_vs_reference(30, 20, 1);
     fast_vs_reference(28, 40, 1);
     fast_vs_reference(28, 40, 3);
+    for (a = 0; a < 6; ++a)
+        for (b = 0; b < 3; ++b) {
+            fast_vs_reference(nxs[a], nys[b], 1);
+            fast_vs_reference(nxs[a], nys[b], 3);
+        }
 }
 
 /* The all-modes sweeps on the stored factors solve each mode's system:
