@@ -1718,6 +1718,9 @@ struct rbc_fluid {
     int diff_jb;        /* rows per FFT block: RBC__DIFF_BLOCK (32), halved while
                            jb nx > RBC__DIFF_CELLS, down to 4 (a block's two
                            buffers, 32 jb nx bytes, stay in L2) */
+    int proj_staged_nodes; /* coarse nodes from which a pressure solve on several
+                              tasks runs its three stages (RBC__PROJ_STAGED_NODES);
+                              below, it runs on one task, in row groups */
     /* reference solver */
     double *ref_proj_ab, *ref_diff_ab, *ref_rhs;
     int ref_proj_kd, ref_diff_kd;
@@ -1753,6 +1756,7 @@ static int rbc__fail(rbc_fluid *f, int code, const char *fmt, ...)
 #define RBC__RHS_TILE 32   /* columns per tile of the diffusion's right-hand side (>>diffusion) */
 #define RBC__DIFF_CELLS 10240 /* rows x nx of a block at most (halved down to 4 rows): its two buffers, 32 jb nx bytes, stay in L2 */
 #define RBC__MODE_BLOCK 16 /* Fourier modes per group of the sweeps (>>diffusion, >>projection) */
+#define RBC__PROJ_STAGED_NODES 32768 /* (>>projection) a smaller pressure solve runs on one task */
 /* a task's work slice: the diffusion's block and its scratch (4 JB nx),
    the gradient's four q rows (4 nx) and its scan's result (2 doubles
    after them), a body's failure message */
@@ -2433,12 +2437,19 @@ static void rbc__proj_solve_grouped(rbc_fluid *f, double *psi)
     }
 }
 
+/* On several tasks, a coarse grid below proj_staged_nodes (32768: up to
+   320^2, and 640 x 160) is still solved on one task, in row groups: its
+   three stages move the spectrum between the cores' caches twice, which
+   costs more than the second core saves. Measured interleaved, 2 threads
+   on vCPUs of different dies: 160^2 0.293-0.298 -> 0.234-0.239 ms per
+   step, 320^2 0.930-0.940 -> 0.879-0.905 ms; at 640^2 the stages pay
+   (3.79-3.83 against 4.06-4.22 ms). The same bits either way. */
 static int rbc__proj_solve_fast(rbc_fluid *f, double *rhs_psi)
 {
     const int ncy = f->ncy, nmode = f->ncx / 2 + 1;
     const int nrow = (ncy + RBC__PROJ_ROWS - 1) / RBC__PROJ_ROWS;
     rbc__proj_job q;
-    if (f->ntask <= 1) {
+    if (f->ntask <= 1 || f->ncnode < f->proj_staged_nodes) {
         rbc__proj_solve_grouped(f, rhs_psi);
         return RBC_SUCCESS;
     }
@@ -4200,6 +4211,7 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
     f->ncnode = f->ncy * f->ncx;
     f->h = cfg->length / cfg->nx;
     f->dt_diff = cfg->scheme == RBC_SCHEME_ORDER2 ? 0.5 * cfg->dt : cfg->dt;
+    f->proj_staged_nodes = RBC__PROJ_STAGED_NODES;
     f->diff_jb = RBC__DIFF_BLOCK;
     while (f->diff_jb > RBC__DIFF_BLOCK / 8 && (long)f->diff_jb * cfg->nx > RBC__DIFF_CELLS) f->diff_jb /= 2;
     f->o2_start = RBC__O2_START;
@@ -9164,7 +9176,8 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
             bit-identical to before (tests/reference.sh). Fewer passes
             over the fields, the same bits: on one task the diffusion's
             tridiagonal sweeps run inside its FFT row blocks, and the
-            pressure solve's inside its row groups; the pressure
+            pressure solve's inside its row groups (on several tasks too,
+            below RBC__PROJ_STAGED_NODES coarse nodes); the pressure
             gradient makes its triangle values row by row (no q arrays);
             the projection copies u into u' inside the divergence; the
             FFT's last two passes, and with four or more its first two,

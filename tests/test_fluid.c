@@ -630,7 +630,8 @@ static void test_shift_invariance(void)
 }
 
 /* The FFT solver and the banded reference solve the same discrete problems,
-   on nx x ny with the fast solver on `threads` tasks. */
+   on nx x ny with the fast solver on `threads` tasks (several: the pressure
+   solve's three stages, which the library takes only on large grids). */
 static void fast_vs_reference(int nx, int ny, int threads)
 {
     rbc_fluid_config c = small_config(nx, ny, 0.5e-6);
@@ -648,6 +649,7 @@ static void fast_vs_reference(int nx, int ny, int threads)
     c.threads = 1;
     b = make_fluid(&c);
     if (!a || !b) return;
+    if (threads > 1) a->proj_staged_nodes = 0;
     random_velocity(a, 29, 0.01);
     for (k = 0; k < a->nnode; ++k) {
         a->fx[k] = 1e6 * test_rand(&seed), a->fy[k] = 1e6 * test_rand(&seed);

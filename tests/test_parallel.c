@@ -230,9 +230,34 @@ static void test_parallel_block_rows(void)
     }
 }
 
+/* the pressure solve on several tasks: on this grid (1008 coarse nodes) the
+   library solves it on one task in row groups; its three stages, which it
+   takes from RBC__PROJ_STAGED_NODES on, give the same step (set here) */
+static void test_parallel_pressure_stages(void)
+{
+    static const int threads[] = {2, 3, 5};
+    rbc_sim *ref = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, 1, NULL);
+    int t;
+    if (!ref || !par_steps(ref, 12)) {
+        rbc_sim_destroy(ref);
+        return;
+    }
+    CHECK(rbc_sim_fluid(ref)->ncnode < RBC__PROJ_STAGED_NODES, "96 x 40: %d coarse nodes", rbc_sim_fluid(ref)->ncnode);
+    for (t = 0; t < 3; ++t) {
+        par_pool pool = {0, 0}; /* on threads of its own (test-tsan watches them) */
+        rbc_sim *s = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, threads[t], &pool);
+        if (!s) continue;
+        rbc_sim_fluid(s)->proj_staged_nodes = 0;
+        if (par_steps(s, 12)) CHECK(par_same(ref, s), "the staged pressure solve on %d tasks differs", threads[t]);
+        rbc_sim_destroy(s);
+    }
+    rbc_sim_destroy(ref);
+}
+
 #define PARALLEL_TESTS                                                                                      \
     {"parallel: 1, 2, 3 and 5 tasks give bit-identical steps (Lie)", test_parallel_lie},                       \
         {"parallel: bit-identical under order 2 and the semi-implicit coupling", test_parallel_other_paths}, \
         {"parallel: threads set during a run, and refused when out of range", test_parallel_set},         \
         {"parallel: a failing step reports the same first failure on 1 and 3 tasks", test_parallel_failure}, \
-        {"parallel: the diffusion's blocks of 16, 8 and 4 rows give the step of blocks of 32", test_parallel_block_rows},
+        {"parallel: the diffusion's blocks of 16, 8 and 4 rows give the step of blocks of 32", test_parallel_block_rows}, \
+        {"parallel: the pressure solve's three stages on 2, 3 and 5 tasks give the step of one", test_parallel_pressure_stages},
