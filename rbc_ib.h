@@ -2301,22 +2301,68 @@ static int rbc__proj_group(int ncy, int g, int *Jn)
     return J0;
 }
 
+/* The copies both solves make, into and out of the DFT's lines (element I
+   of line j at z[2 ld I + j], its imaginary part ld further): the rows
+   J0 .. J0 + Jn - 1 of psi in (imaginary part 0) and out (/ ncx, the real
+   part); the lines' modes k0 .. k1 - 1 to the spectrum [j][re/im][k] of n
+   rows, and back with the conjugates ncx - k of modes k >= 1. */
+static void rbc__proj_psi_in(const double *psi, int ncx, int J0, int Jn, double *z, size_t ld)
+{
+    int I, j;
+    for (I = 0; I < ncx; ++I)
+        for (j = 0; j < Jn; ++j) {
+            z[2 * ld * I + j] = psi[(J0 + j) * ncx + I];
+            z[2 * ld * I + ld + j] = 0.0;
+        }
+}
+
+static void rbc__proj_psi_out(const double *z, size_t ld, int ncx, int J0, int Jn, double *psi)
+{
+    int I, j;
+    for (j = 0; j < Jn; ++j)
+        for (I = 0; I < ncx; ++I) psi[(J0 + j) * ncx + I] = z[2 * ld * I + j] / ncx;
+}
+
+static void rbc__proj_to_spectrum(const double *z, size_t ld, int n, int k0, int k1, int nmode, double *spec)
+{
+    int j, k;
+    for (j = 0; j < n; ++j)
+        for (k = k0; k < k1; ++k) {
+            spec[(size_t)2 * nmode * j + k] = z[2 * ld * k + j];
+            spec[(size_t)2 * nmode * j + nmode + k] = z[2 * ld * k + ld + j];
+        }
+}
+
+static void rbc__proj_from_spectrum(const double *spec, int nmode, int n, int k0, int k1, int ncx, double *z,
+                                    size_t ld)
+{
+    int j, k;
+    for (k = k0; k < k1; ++k) {
+        double *zr = z + 2 * ld * k, *zi = zr + ld;
+        for (j = 0; j < n; ++j) {
+            zr[j] = spec[(size_t)2 * nmode * j + k];
+            zi[j] = spec[(size_t)2 * nmode * j + nmode + k];
+        }
+        if (k >= 1 && ncx - k >= nmode) { /* mode ncx - k is the conjugate */
+            double *cr = z + 2 * ld * (ncx - k), *ci = cr + ld;
+            for (j = 0; j < n; ++j) {
+                cr[j] = zr[j];
+                ci[j] = -zi[j];
+            }
+        }
+    }
+}
+
 static void rbc__proj_fwd_rows(void *ctx, int g0, int g1, double *work)
 {
     const rbc__proj_job *q = (const rbc__proj_job *)ctx;
     const int ncx = q->f->ncx, ncy = q->f->ncy;
-    int I, J, g;
+    int g;
     (void)work;
     for (g = g0; g < g1; ++g) {
         int Jn;
         const int J0 = rbc__proj_group(ncy, g, &Jn);
-        for (I = 0; I < ncx; ++I) {
-            double *zr = q->f->zbuf[0] + (size_t)2 * ncy * I, *zi = zr + ncy;
-            for (J = J0; J < J0 + Jn; ++J) {
-                zr[J] = q->psi[J * ncx + I];
-                zi[J] = 0.0;
-            }
-        }
+        rbc__proj_psi_in(q->psi, ncx, J0, Jn, q->f->zbuf[0] + J0, (size_t)ncy);
         rbc__fft_run_pp(&q->f->fft_coarse, q->f->zbuf[0] + J0, q->f->zbuf[1] + J0, Jn, ncy, 0);
     }
 }
@@ -2327,34 +2373,17 @@ static void rbc__proj_sweep_modes(void *ctx, int c0, int c1, double *work)
     const rbc_fluid *f = q->f;
     const int ncx = f->ncx, ncy = f->ncy, nmode = ncx / 2 + 1;
     double *a = q->a, *b = q->b;
-    int J, k, c;
+    int c;
     (void)work;
     for (c = c0; c < c1; ++c) {
         const int k0 = c * RBC__MODE_BLOCK, k1 = nmode - k0 < RBC__MODE_BLOCK ? nmode : k0 + RBC__MODE_BLOCK;
         const size_t o = (size_t)k0;
-        for (J = 0; J < ncy; ++J)
-            for (k = k0; k < k1; ++k) {
-                b[(size_t)2 * nmode * J + k] = a[(size_t)2 * ncy * k + J];
-                b[(size_t)2 * nmode * J + nmode + k] = a[(size_t)2 * ncy * k + ncy + J];
-            }
+        rbc__proj_to_spectrum(a, (size_t)ncy, ncy, k0, k1, nmode, b);
         if (k0 == 0) b[0] = b[nmode] = 0.0; /* mode 0, the pinned node */
         rbc__chol5_sweep_modes(ncy, nmode, k1 - k0, b + o, f->proj_u + o, f->proj_u + f->proj_ustride + o,
                                f->proj_u + 2 * f->proj_ustride + o, f->proj_u + 3 * f->proj_ustride + o,
                                f->proj_invd + o);
-        for (k = k0; k < k1; ++k) {
-            double *zr = a + (size_t)2 * ncy * k, *zi = zr + ncy;
-            for (J = 0; J < ncy; ++J) {
-                zr[J] = b[(size_t)2 * nmode * J + k];
-                zi[J] = b[(size_t)2 * nmode * J + nmode + k];
-            }
-            if (k >= 1 && ncx - k >= nmode) { /* mode ncx - k is the conjugate */
-                double *cr = a + (size_t)2 * ncy * (ncx - k), *ci = cr + ncy;
-                for (J = 0; J < ncy; ++J) {
-                    cr[J] = zr[J];
-                    ci[J] = -zi[J];
-                }
-            }
-        }
+        rbc__proj_from_spectrum(b, nmode, ncy, k0, k1, ncx, a, (size_t)ncy);
     }
 }
 
@@ -2362,16 +2391,13 @@ static void rbc__proj_inv_rows(void *ctx, int g0, int g1, double *work)
 {
     const rbc__proj_job *q = (const rbc__proj_job *)ctx;
     const int ncx = q->f->ncx, ncy = q->f->ncy;
-    int I, J, g;
+    int g;
     (void)work;
     for (g = g0; g < g1; ++g) {
         int Jn;
         const int J0 = rbc__proj_group(ncy, g, &Jn);
         const double *r = rbc__fft_run_pp(&q->f->fft_coarse, q->a + J0, q->b + J0, Jn, ncy, 1);
-        for (I = 0; I < ncx; ++I) {
-            const double *zr = r + (size_t)2 * ncy * I;
-            for (J = 0; J < Jn; ++J) q->psi[(J0 + J) * ncx + I] = zr[J] / ncx;
-        }
+        rbc__proj_psi_out(r, (size_t)ncy, ncx, J0, Jn, q->psi);
     }
 }
 
@@ -2391,49 +2417,22 @@ static void rbc__proj_solve_grouped(rbc_fluid *f, double *psi)
     double *G = f->task_work, *Gs = G + (size_t)2 * R * ncx, *S = f->zbuf[0];
     const double *u1r = f->proj_u, *u1i = u1r + f->proj_ustride, *u2r = u1i + f->proj_ustride,
                  *u2i = u2r + f->proj_ustride;
-    int g, I, j, k;
+    int g;
     for (g = 0; g < nrow; ++g) {
         int Jn;
         const int J0 = rbc__proj_group(ncy, g, &Jn);
-        const double *r;
-        for (I = 0; I < ncx; ++I)
-            for (j = 0; j < Jn; ++j) {
-                G[(size_t)2 * R * I + j] = psi[(J0 + j) * ncx + I];
-                G[(size_t)2 * R * I + R + j] = 0.0;
-            }
-        r = rbc__fft_run_pp(&f->fft_coarse, G, Gs, Jn, R, 0);
-        for (j = 0; j < Jn; ++j) {
-            double *sr = S + row * (J0 + j), *si = sr + nmode;
-            for (k = 0; k < nmode; ++k) {
-                sr[k] = r[(size_t)2 * R * k + j];
-                si[k] = r[(size_t)2 * R * k + R + j];
-            }
-        }
+        rbc__proj_psi_in(psi, ncx, J0, Jn, G, (size_t)R);
+        rbc__proj_to_spectrum(rbc__fft_run_pp(&f->fft_coarse, G, Gs, Jn, R, 0), (size_t)R, Jn, 0, nmode, nmode,
+                              S + row * J0);
         if (J0 == 0) S[0] = S[nmode] = 0.0; /* mode 0, the pinned node */
         rbc__chol5_forward(J0, J0 + Jn, nmode, nmode, S, u1r, u1i, u2r, u2i, f->proj_invd);
     }
     for (g = nrow - 1; g >= 0; --g) {
         int Jn;
         const int J0 = rbc__proj_group(ncy, g, &Jn);
-        const double *r;
         rbc__chol5_backward(J0, J0 + Jn, ncy, nmode, nmode, S, u1r, u1i, u2r, u2i, f->proj_invd);
-        for (k = 0; k < nmode; ++k) {
-            double *zr = G + (size_t)2 * R * k, *zi = zr + R;
-            for (j = 0; j < Jn; ++j) {
-                zr[j] = S[row * (J0 + j) + k];
-                zi[j] = S[row * (J0 + j) + nmode + k];
-            }
-            if (k >= 1 && ncx - k >= nmode) { /* mode ncx - k is the conjugate */
-                double *cr = G + (size_t)2 * R * (ncx - k), *ci = cr + R;
-                for (j = 0; j < Jn; ++j) {
-                    cr[j] = zr[j];
-                    ci[j] = -zi[j];
-                }
-            }
-        }
-        r = rbc__fft_run_pp(&f->fft_coarse, G, Gs, Jn, R, 1);
-        for (j = 0; j < Jn; ++j)
-            for (I = 0; I < ncx; ++I) psi[(J0 + j) * ncx + I] = r[(size_t)2 * R * I + j] / ncx;
+        rbc__proj_from_spectrum(S + row * J0, nmode, Jn, 0, nmode, ncx, G, (size_t)R);
+        rbc__proj_psi_out(rbc__fft_run_pp(&f->fft_coarse, G, Gs, Jn, R, 1), (size_t)R, ncx, J0, Jn, psi);
     }
 }
 

@@ -120,7 +120,9 @@ static int par_same(const rbc_sim *a, const rbc_sim *b)
     return 1;
 }
 
-static void par_compare(int scheme, int coupling, const char *what)
+/* staged: the several tasks' pressure solve in its three stages (as on a
+   large grid) */
+static void par_compare(int scheme, int coupling, const char *what, int staged)
 {
     static const int threads[] = {2, 3, 5};
     rbc_sim *ref = par_sim(scheme, coupling, 1, NULL);
@@ -137,6 +139,7 @@ static void par_compare(int scheme, int coupling, const char *what)
             pool.reverse = rev;
             s = par_sim(scheme, coupling, threads[t], &pool);
             if (!s) continue;
+            if (staged) rbc_sim_fluid(s)->proj_staged_nodes = 0;
             if (par_steps(s, 12)) {
                 const int same = par_same(ref, s);
                 NOTE("%s, %d tasks %s: %s after 12 steps (%d parallel_for calls)", what, threads[t],
@@ -150,12 +153,12 @@ static void par_compare(int scheme, int coupling, const char *what)
     rbc_sim_destroy(ref);
 }
 
-static void test_parallel_lie(void) { par_compare(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, "Lie step"); }
+static void test_parallel_lie(void) { par_compare(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, "Lie step", 0); }
 
 static void test_parallel_other_paths(void)
 {
-    par_compare(RBC_SCHEME_ORDER2, RBC_COUPLING_EXPLICIT, "order 2");
-    par_compare(RBC_SCHEME_LIE, RBC_COUPLING_SEMI_IMPLICIT, "semi-implicit coupling");
+    par_compare(RBC_SCHEME_ORDER2, RBC_COUPLING_EXPLICIT, "order 2", 0);
+    par_compare(RBC_SCHEME_LIE, RBC_COUPLING_SEMI_IMPLICIT, "semi-implicit coupling", 0);
 }
 
 /* threads changed in the middle of a run (rbc_fluid_set_parallel, as after a
@@ -232,26 +235,13 @@ static void test_parallel_block_rows(void)
 
 /* the pressure solve on several tasks: on this grid (1008 coarse nodes) the
    library solves it on one task in row groups; its three stages, which it
-   takes from RBC__PROJ_STAGED_NODES on, give the same step (set here) */
+   takes from RBC__PROJ_STAGED_NODES on, give the same step (forced here) */
 static void test_parallel_pressure_stages(void)
 {
-    static const int threads[] = {2, 3, 5};
-    rbc_sim *ref = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, 1, NULL);
-    int t;
-    if (!ref || !par_steps(ref, 12)) {
-        rbc_sim_destroy(ref);
-        return;
-    }
-    CHECK(rbc_sim_fluid(ref)->ncnode < RBC__PROJ_STAGED_NODES, "96 x 40: %d coarse nodes", rbc_sim_fluid(ref)->ncnode);
-    for (t = 0; t < 3; ++t) {
-        par_pool pool = {0, 0}; /* on threads of its own (test-tsan watches them) */
-        rbc_sim *s = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, threads[t], &pool);
-        if (!s) continue;
-        rbc_sim_fluid(s)->proj_staged_nodes = 0;
-        if (par_steps(s, 12)) CHECK(par_same(ref, s), "the staged pressure solve on %d tasks differs", threads[t]);
-        rbc_sim_destroy(s);
-    }
-    rbc_sim_destroy(ref);
+    rbc_sim *s = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, 1, NULL);
+    if (s) CHECK(rbc_sim_fluid(s)->ncnode < RBC__PROJ_STAGED_NODES, "96 x 40: %d coarse nodes", rbc_sim_fluid(s)->ncnode);
+    rbc_sim_destroy(s);
+    par_compare(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, "the staged pressure solve", 1);
 }
 
 #define PARALLEL_TESTS                                                                                      \
