@@ -1718,6 +1718,8 @@ struct rbc_fluid {
     int diff_jb;        /* rows per FFT block: RBC__DIFF_BLOCK (32), halved while
                            jb nx > RBC__DIFF_CELLS, down to 4 (a block's two
                            buffers, 32 jb nx bytes, stay in L2) */
+    int fuse_advection;    /* 1: (17) made in (18)'s row blocks when it can
+                              (rbc__stage_advect_diffuse); 0: the two stages apart */
     int proj_staged_nodes; /* coarse nodes from which a pressure solve on several
                               tasks runs its three stages (RBC__PROJ_STAGED_NODES);
                               below, it runs on one task, in row groups */
@@ -1757,10 +1759,14 @@ static int rbc__fail(rbc_fluid *f, int code, const char *fmt, ...)
 #define RBC__DIFF_CELLS 10240 /* rows x nx of a block at most (halved down to 4 rows): its two buffers, 32 jb nx bytes, stay in L2 */
 #define RBC__MODE_BLOCK 16 /* Fourier modes per group of the sweeps (>>diffusion, >>projection) */
 #define RBC__PROJ_STAGED_NODES 32768 /* (>>projection) a smaller pressure solve runs on one task */
-/* a task's work slice: the diffusion's block and its scratch (4 JB nx),
-   the gradient's four q rows (4 nx) and its scan's result (2 doubles
-   after them), a body's failure message */
-#define RBC__TASK_WORK(nx) ((size_t)4 * RBC__DIFF_BLOCK * (size_t)(nx))
+/* a task's work slice: the diffusion's block and its scratch (4 JB nx,
+   the first RBC__TASK_FFT), after them the advection's cell-row buffer
+   (2 x RBC__TB_FIELDS nx = 16 nx) and a block of u'' (2 JB nx) when the
+   diffusion's blocks advect their rows (>>diffusion); the gradient's four
+   q rows (4 nx) and its scan's result (2 doubles after them), a body's
+   failure message */
+#define RBC__TASK_FFT(nx) ((size_t)4 * RBC__DIFF_BLOCK * (size_t)(nx))
+#define RBC__TASK_WORK(nx) (RBC__TASK_FFT(nx) + (size_t)(16 + 2 * RBC__DIFF_BLOCK) * (size_t)(nx))
 #define RBC__SCAN_SLOT(nx) ((size_t)4 * (size_t)(nx)) /* where a task leaves its CFL scan's result */
 #define RBC__MAX_THREADS 256
 
@@ -2645,6 +2651,7 @@ RBC_IB_DEF int rbc_fluid_project(rbc_fluid *f)
        r = r_a(i,j) + r_b(i-1,j) + r_d(i-1,j-1) + r_c(i,j-1),
    and the update is fused in: phi_new = c0 phi + c1 phi_old - r. */
 enum { RBC__TB_FIELDS = 8 }; /* 4 corners x 2 components */
+typedef char rbc__tb_fits_task_work[2 * RBC__TB_FIELDS == 16 ? 1 : -1]; /* RBC__TASK_WORK */
 
 /* one cell (a, b, c, d) = (i,j), (i+1,j), (i,j+1), (i+1,j+1) into column i of tb */
 RBC__INLINE void rbc__advect_cell(const double *RBC__RESTRICT Vx, const double *RBC__RESTRICT Vy,
@@ -2690,14 +2697,15 @@ RBC__INLINE void rbc__advect_cell(const double *RBC__RESTRICT Vx, const double *
 typedef struct rbc__advect_job {
     size_t nx;
     const double *Vx, *Vy, *cur0, *cur1;
-    double *acc0, *acc1;
+    double *acc0, *acc1; /* node row j at acc + (j - acc_row) nx */
+    size_t acc_row;      /* 0, or a row block's first node row (>>diffusion) */
     double c0, c1, kA, kB;
 } rbc__advect_job;
 
-/* node rows 1 + b0 .. b1 (blocks b: node row b + 1), tb: 2 x 8 x nx */
-static void rbc__advect_rows(void *ctx, int b0, int b1, double *tbuf)
+/* node rows 1 + b0 .. b1, tb: 2 x 8 x nx; cached: tb holds cell row b0
+   already (the span before ended there), so it is not computed again */
+static void rbc__advect_span(const rbc__advect_job *d, int b0, int b1, int cached, double *tbuf)
 {
-    const rbc__advect_job *d = (const rbc__advect_job *)ctx;
     const size_t nx = d->nx;
     const double *RBC__RESTRICT Vx = d->Vx, *RBC__RESTRICT Vy = d->Vy;
     const double *RBC__RESTRICT cur0 = d->cur0, *RBC__RESTRICT cur1 = d->cur1;
@@ -2707,13 +2715,15 @@ static void rbc__advect_rows(void *ctx, int b0, int b1, double *tbuf)
     for (j = (size_t)b0; j <= (size_t)b1; ++j) {
         double *RBC__RESTRICT row = tbuf + (j & 1) * RBC__TB_FIELDS * nx;
         const size_t base = j * nx;
-        RBC__IVDEP
-        for (i = 0; i + 1 < nx; ++i)
-            rbc__advect_cell(Vx, Vy, cur0, cur1, row, nx, i, base + i, base + i + 1, base + nx + i,
-                             base + nx + i + 1, kA, kB);
-        rbc__advect_cell(Vx, Vy, cur0, cur1, row, nx, nx - 1, base + nx - 1, base, base + 2 * nx - 1,
-                         base + nx, kA, kB);
-        if (j == (size_t)b0) continue; /* the cell row below the task's first node row */
+        if (!(cached && j == (size_t)b0)) {
+            RBC__IVDEP
+            for (i = 0; i + 1 < nx; ++i)
+                rbc__advect_cell(Vx, Vy, cur0, cur1, row, nx, i, base + i, base + i + 1, base + nx + i,
+                                 base + nx + i + 1, kA, kB);
+            rbc__advect_cell(Vx, Vy, cur0, cur1, row, nx, nx - 1, base + nx - 1, base, base + 2 * nx - 1,
+                             base + nx, kA, kB);
+        }
+        if (j == (size_t)b0) continue; /* the cell row below the span's first node row */
         for (comp = 0; comp < 2; ++comp) {
             /* corners of this cell row (a, b) and of the row below (c, d) */
             const double *RBC__RESTRICT ra = row + (size_t)comp * 4 * nx;
@@ -2721,7 +2731,7 @@ static void rbc__advect_rows(void *ctx, int b0, int b1, double *tbuf)
             const double *RBC__RESTRICT pc = tbuf + ((j - 1) & 1) * RBC__TB_FIELDS * nx + (size_t)comp * 4 * nx + 2 * nx;
             const double *RBC__RESTRICT pd = pc + nx;
             const double *RBC__RESTRICT cu = (comp ? cur1 : cur0) + base;
-            double *RBC__RESTRICT ac = (comp ? d->acc1 : d->acc0) + base;
+            double *RBC__RESTRICT ac = (comp ? d->acc1 : d->acc0) + (j - d->acc_row) * nx;
             /* i = 0 wraps to i-1 = nx-1; c1 = 0: acc is output only (not read) */
             if (c1 == 0.0) {
                 ac[0] = c0 * cu[0] - (ra[0] + rb[nx - 1] + pd[nx - 1] + pc[0]);
@@ -2736,15 +2746,39 @@ static void rbc__advect_rows(void *ctx, int b0, int b1, double *tbuf)
     }
 }
 
+/* the parallel stage's blocks b: node row b + 1 */
+static void rbc__advect_rows(void *ctx, int b0, int b1, double *tbuf)
+{
+    rbc__advect_span((const rbc__advect_job *)ctx, b0, b1, 0, tbuf);
+}
+
+static rbc__advect_job rbc__advect_job_of(const rbc_fluid *f, const double *Vx, const double *Vy,
+                                          const double *cur0, const double *cur1, double *acc0, double *acc1,
+                                          double c0, double c1, double ka, double kb)
+{
+    rbc__advect_job d;
+    d.nx = (size_t)f->nx;
+    d.Vx = Vx, d.Vy = Vy, d.cur0 = cur0, d.cur1 = cur1, d.acc0 = acc0, d.acc1 = acc1, d.acc_row = 0;
+    d.c0 = c0, d.c1 = c1, d.kA = ka / 24.0, d.kB = kb * f->h / 24.0;
+    return d;
+}
+
 static void rbc__advect_substep(rbc_fluid *f, const double *Vx, const double *Vy, const double *cur0,
                                 const double *cur1, double *acc0, double *acc1, double c0, double c1, double ka,
                                 double kb)
 {
-    rbc__advect_job d;
-    d.nx = (size_t)f->nx;
-    d.Vx = Vx, d.Vy = Vy, d.cur0 = cur0, d.cur1 = cur1, d.acc0 = acc0, d.acc1 = acc1;
-    d.c0 = c0, d.c1 = c1, d.kA = ka / 24.0, d.kB = kb * f->h / 24.0;
+    rbc__advect_job d = rbc__advect_job_of(f, Vx, Vy, cur0, cur1, acc0, acc1, c0, c1, ka, kb);
     rbc__parallel(f, f->ny - 1, rbc__advect_rows, &d);
+}
+
+/* the first sub-step of tau = dt/Q:
+   phi^1 = phi^0 - tau M^-1 b - tau^2/2 M^-1 A_V phi^0 into acc */
+static rbc__advect_job rbc__advect_first(const rbc_fluid *f, const double *Vx, const double *Vy,
+                                         const double *phx, const double *phy, double tau, double *acc0,
+                                         double *acc1)
+{
+    const double h = f->h, cb = tau / (h * h), ca = tau * tau / (h * h);
+    return rbc__advect_job_of(f, Vx, Vy, phx, phy, acc0, acc1, 1.0, 0.0, 0.5 * ca, cb);
 }
 
 /* Advect (phx, phy) by the frozen field V with Q sub-steps into work arrays
@@ -2753,14 +2787,13 @@ static void rbc__advect_substep(rbc_fluid *f, const double *Vx, const double *Vy
 static void rbc__advect_to(rbc_fluid *f, const double *Vx, const double *Vy, const double *phx,
                            const double *phy, double dt, int Q, double **rx, double **ry)
 {
-    const double h = f->h, tau = dt / Q;
-    const double cb = tau / (h * h), ca = tau * tau / (h * h);
+    const double h = f->h, tau = dt / Q, ca = tau * tau / (h * h);
     double *px0 = f->w[0], *py0 = f->w[1], *px1 = f->w[2], *py1 = f->w[3];
     const size_t lo = (size_t)f->nx, hi = (size_t)f->ny * f->nx; /* interior nodes */
     int q;
-    /* phi^1 = phi^0 - tau M^-1 b - tau^2/2 M^-1 A_V phi^0, interior nodes only
-       (the walls keep their Dirichlet values in phx, phy) */
-    rbc__advect_substep(f, Vx, Vy, phx, phy, px1, py1, 1.0, 0.0, 0.5 * ca, cb);
+    rbc__advect_job first = rbc__advect_first(f, Vx, Vy, phx, phy, tau, px1, py1);
+    /* phi^1, interior nodes only (the walls keep their Dirichlet values in phx, phy) */
+    rbc__parallel(f, f->ny - 1, rbc__advect_rows, &first);
     if (Q > 1) {
         memcpy(px0, phx, (size_t)f->nnode * sizeof(double));
         memcpy(py0, phy, (size_t)f->nnode * sizeof(double));
@@ -3089,6 +3122,7 @@ typedef struct rbc__diff_job {
     double *ou, *ov;
     double alpha, mu, h2, on, gxb, gyb;
     int jb; /* rows per block in this solve (rbc__diff_solve_fast) */
+    const rbc__advect_job *adv; /* not NULL: u'' = (su, sv) is made by the blocks (below) */
 } rbc__diff_job;
 
 /* row block b of JB rows: its first interior row j0 (from 0) and its jb rows */
@@ -3100,20 +3134,35 @@ static int rbc__diff_block(int m, int b, int JB, int *jb)
 }
 
 /* row blocks b0..b1-1 of JB rows: the right side, the forward FFT, into
-   the spectrum */
-RBC__INLINE void rbc__diff_fwd_impl(const rbc__diff_job *d, int b0, int b1, double *work, const int JB)
+   the spectrum. With d->adv (one advection sub-step, Q = 1: >>lie), each
+   block first advects its own rows into a block of u'' in the work slice
+   (the same operations as rbc__advect_rows, so the same bits), and its
+   right side reads them from there: u'' never goes to memory. cached: the
+   slice's cell-row buffer holds the cell row below block b0 (the blocks
+   before it ran on this task, in order). */
+RBC__INLINE void rbc__diff_fwd_impl(const rbc__diff_job *d, int b0, int b1, double *work, const int JB, int cached)
 {
     const rbc_fluid *f = d->f;
     const int nx = f->nx, ny = f->ny, m = ny - 1;
     const double alpha = d->alpha, h2 = d->h2, gyb = d->gyb;
-    const double *su = d->su, *sv = d->sv, *fx = d->fx, *fy = d->fy;
+    const double *fx = d->fx, *fy = d->fy;
     double *A = work, *Bs = work + (size_t)2 * JB * nx; /* block and its scratch */
+    double *tb = work + RBC__TASK_FFT(nx), *ub = tb + (size_t)2 * RBC__TB_FIELDS * nx, *vb = ub + (size_t)JB * nx;
     int i, j, b, ib;
     for (b = b0; b < b1; ++b) {
         int jb;
         const int j0 = rbc__diff_block(m, b, JB, &jb);
         double wall[RBC__DIFF_BLOCK];
         const size_t r0 = (size_t)(j0 + 1) * nx; /* first grid row of the block */
+        const double *su, *sv; /* u'' of the block's first row */
+        if (d->adv) { /* node rows j0 + 1 .. j0 + jb from cell rows j0 .. j0 + jb */
+            rbc__advect_job a = *d->adv;
+            a.acc0 = ub, a.acc1 = vb, a.acc_row = (size_t)j0 + 1;
+            rbc__advect_span(&a, j0, j0 + jb, cached || b > b0, tb);
+            su = ub, sv = vb;
+        } else {
+            su = d->su + r0, sv = d->sv + r0;
+        }
         for (j = 0; j < JB; ++j) {
             const int jj = j0 + j + 1;
             wall[j] = d->gxb + d->on * ((jj == 1 ? d->mu * f->cfg.wall_speed_bottom : 0.0) +
@@ -3125,7 +3174,7 @@ RBC__INLINE void rbc__diff_fwd_impl(const rbc__diff_job *d, int b0, int b1, doub
             const int ie = nx - ib < RBC__RHS_TILE ? nx : ib + RBC__RHS_TILE;
             for (j = 0; j < jb; ++j) {
                 const size_t c = r0 + (size_t)j * nx;
-                const double *RBC__RESTRICT sur = su + c, *RBC__RESTRICT svr = sv + c;
+                const double *RBC__RESTRICT sur = su + (size_t)j * nx, *RBC__RESTRICT svr = sv + (size_t)j * nx;
                 const double *RBC__RESTRICT fxr = fx + c, *RBC__RESTRICT fyr = fy + c;
                 const double wj = wall[j];
                 double *RBC__RESTRICT a = A + j;
@@ -3147,13 +3196,17 @@ RBC__INLINE void rbc__diff_fwd_impl(const rbc__diff_job *d, int b0, int b1, doub
     }
 }
 
+static void rbc__diff_fwd_run(const rbc__diff_job *d, int b0, int b1, double *work, int cached)
+{
+    if (d->jb == RBC__DIFF_BLOCK) rbc__diff_fwd_impl(d, b0, b1, work, RBC__DIFF_BLOCK, cached);
+    else if (d->jb == RBC__DIFF_BLOCK / 2) rbc__diff_fwd_impl(d, b0, b1, work, RBC__DIFF_BLOCK / 2, cached);
+    else if (d->jb == RBC__DIFF_BLOCK / 4) rbc__diff_fwd_impl(d, b0, b1, work, RBC__DIFF_BLOCK / 4, cached);
+    else rbc__diff_fwd_impl(d, b0, b1, work, RBC__DIFF_BLOCK / 8, cached);
+}
+
 static void rbc__diff_fwd_blocks(void *ctx, int b0, int b1, double *work)
 {
-    const rbc__diff_job *d = (const rbc__diff_job *)ctx;
-    if (d->jb == RBC__DIFF_BLOCK) rbc__diff_fwd_impl(d, b0, b1, work, RBC__DIFF_BLOCK);
-    else if (d->jb == RBC__DIFF_BLOCK / 2) rbc__diff_fwd_impl(d, b0, b1, work, RBC__DIFF_BLOCK / 2);
-    else if (d->jb == RBC__DIFF_BLOCK / 4) rbc__diff_fwd_impl(d, b0, b1, work, RBC__DIFF_BLOCK / 4);
-    else rbc__diff_fwd_impl(d, b0, b1, work, RBC__DIFF_BLOCK / 8);
+    rbc__diff_fwd_run((const rbc__diff_job *)ctx, b0, b1, work, 0);
 }
 
 /* mode groups c0..c1-1: both sweeps over every row */
@@ -3210,10 +3263,11 @@ static void rbc__diff_inv_blocks(void *ctx, int b0, int b1, double *work)
     else rbc__diff_inv_impl(d, b0, b1, work, RBC__DIFF_BLOCK / 8);
 }
 
-static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy,
-                                double *ou, double *ov)
+/* adv not NULL: u'' (su, sv) is adv's sub-step, made block by block */
+static int rbc__diff_solve_fast_adv(rbc_fluid *f, const double *su, const double *sv, const rbc__advect_job *adv,
+                                    const double *fx, const double *fy, double *ou, double *ov)
 {
-    const int m = f->ny - 1, homog = su == NULL;
+    const int m = f->ny - 1, homog = su == NULL && !adv;
     const int ngroup = (f->nx + RBC__MODE_BLOCK - 1) / RBC__MODE_BLOCK;
     int nblock;
     rbc__diff_job d;
@@ -3229,12 +3283,12 @@ static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv
     d.on = homog ? 0.0 : 1.0;
     d.gxb = d.on * d.h2 * f->cfg.body_force_x, d.gyb = d.on * d.h2 * f->cfg.body_force_y;
     d.su = homog ? fx : su, d.sv = homog ? fy : sv; /* homogeneous: read, times alpha = 0 */
-    d.fx = fx, d.fy = fy, d.ou = ou, d.ov = ov;
+    d.fx = fx, d.fy = fy, d.ou = ou, d.ov = ov, d.adv = adv;
     if (f->ntask <= 1) { /* one task: the sweeps fused into the row blocks */
         int b, jb, j0;
         for (b = 0; b < nblock; ++b) {
             j0 = rbc__diff_block(m, b, d.jb, &jb);
-            rbc__diff_fwd_blocks(&d, b, b + 1, f->task_work);
+            rbc__diff_fwd_run(&d, b, b + 1, f->task_work, b > 0);
             rbc__ldl_forward(j0, j0 + jb, f->nx, f->nx, f->diff_rows, d.mu, f->zbuf[0], f->diff_invd);
         }
         for (b = nblock - 1; b >= 0; --b) {
@@ -3248,6 +3302,12 @@ static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv
     rbc__parallel(f, ngroup, rbc__diff_sweep_blocks, &d);
     rbc__parallel(f, nblock, rbc__diff_inv_blocks, &d);
     return RBC_SUCCESS;
+}
+
+static int rbc__diff_solve_fast(rbc_fluid *f, const double *su, const double *sv, const double *fx, const double *fy,
+                                double *ou, double *ov)
+{
+    return rbc__diff_solve_fast_adv(f, su, sv, NULL, fx, fy, ou, ov);
 }
 
 /* Reference: assemble alpha M + mu K from element matrices
@@ -3769,7 +3829,7 @@ static int rbc__viscous_pcg(rbc_fluid *f)
    constant cfg.viscosity the fast solvers below are exact; a viscosity
    field (rbc_fluid_set_viscosity_field) adds its explicit remainder at u^n
    to the right side (>>viscosity) and keeps them. */
-static int rbc__stage_diffusion(rbc_fluid *f, const double *su, const double *sv)
+static int rbc__stage_diffusion_of(rbc_fluid *f, const double *su, const double *sv, const rbc__advect_job *adv)
 {
     const double *fx = f->fx, *fy = f->fy;
     int rc;
@@ -3779,11 +3839,37 @@ static int rbc__stage_diffusion(rbc_fluid *f, const double *su, const double *sv
         rbc__viscosity_remainder(f, f->u, f->v); /* at u^n: f->u until the solve below */
         fx = f->w[6], fy = f->w[7];
     }
-    if ((rc = rbc__diff_solve(f, su, sv, fx, fy, f->u, f->v)) != RBC_SUCCESS) return rc;
+    rc = adv ? rbc__diff_solve_fast_adv(f, NULL, NULL, adv, fx, fy, f->u, f->v)
+             : rbc__diff_solve(f, su, sv, fx, fy, f->u, f->v);
+    if (rc != RBC_SUCCESS) return rc;
     rbc__set_walls(f, f->u, f->v);
     if (pcg) return rbc__viscous_pcg(f); /* from the fast answer to the stress form's (>>pcg) */
     f->stats.pcg_iterations = 0, f->stats.pcg_residual = 0;
     return RBC_SUCCESS;
+}
+
+static int rbc__stage_diffusion(rbc_fluid *f, const double *su, const double *sv)
+{
+    return rbc__stage_diffusion_of(f, su, sv, NULL);
+}
+
+/* Stages (17) and (18) in one pass when the advection takes one sub-step
+   (Q = 1, as at the studies' CFL numbers) and the fast solve with the
+   constant viscosity runs: each row block of (18)'s right-hand side
+   advects its own rows first (rbc__diff_fwd_impl) by the operations of
+   rbc__stage_advection, so the bits are the same and u'' never passes
+   through memory (two arrays fewer written and read). Otherwise the two
+   stages, one after the other. */
+static int rbc__stage_advect_diffuse(rbc_fluid *f, const rbc__advection_plan *plan)
+{
+    const double *upp, *vpp;
+    if (plan->Q == 1 && plan->stats.max_speed > 0.0 && !f->mu_tri && f->cfg.solver == RBC_SOLVER_FFT &&
+        f->fuse_advection) {
+        const rbc__advect_job adv = rbc__advect_first(f, f->up, f->vp, f->up, f->vp, plan->dt, NULL, NULL);
+        return rbc__stage_diffusion_of(f, NULL, NULL, &adv);
+    }
+    rbc__stage_advection(f, plan, &upp, &vpp);
+    return rbc__stage_diffusion(f, upp, vpp);
 }
 
 RBC_IB_DEF int rbc_fluid_diffuse(rbc_fluid *f)
@@ -3863,6 +3949,8 @@ static void rbc__flux_correct(rbc_fluid *f)
      rbc__stage_commit_pressure  p^{n+1} from psi.
      rbc__stage_advection        (17): u'' into work arrays.
      rbc__stage_diffusion        (18): u^{n+1} into u, v.
+     (with Q = 1 the two in one pass, rbc__stage_advect_diffuse: the
+     diffusion's row blocks advect their own rows, the same bits)
    A failure before the commit returns with the state of t^n untouched:
    the step is transactional. Nothing after it fails on valid state. */
 typedef struct rbc__grid {
@@ -3932,7 +4020,6 @@ static rbc__lie_view rbc__step_view(rbc_fluid *f)
 static int rbc__lie_step(rbc_fluid *f, rbc__force_hook hook, rbc__force_hook velocity_hook, void *ctx)
 {
     rbc__advection_plan plan;
-    const double *upp, *vpp;
     int rc;
     f->msg[0] = 0;
     /* without a velocity hook u' is final here: the plan's scan rides on the gradient's pass */
@@ -3950,8 +4037,7 @@ static int rbc__lie_step(rbc_fluid *f, rbc__force_hook hook, rbc__force_hook vel
     }
     f->stats = plan.stats;
     rbc__stage_commit_pressure(f);
-    rbc__stage_advection(f, &plan, &upp, &vpp); /* (17) */
-    if ((rc = rbc__stage_diffusion(f, upp, vpp)) != RBC_SUCCESS) return rc; /* (18) */
+    if ((rc = rbc__stage_advect_diffuse(f, &plan)) != RBC_SUCCESS) return rc; /* (17), (18) */
     if (f->flux_r) rbc__flux_correct(f); /* a fixed flux (>>flux) */
     f->nstep += 1;
     f->t = f->nstep * f->cfg.dt;
@@ -4211,6 +4297,7 @@ RBC_IB_DEF int rbc_fluid_create(const rbc_fluid_config *cfg, const rbc_allocator
     f->h = cfg->length / cfg->nx;
     f->dt_diff = cfg->scheme == RBC_SCHEME_ORDER2 ? 0.5 * cfg->dt : cfg->dt;
     f->proj_staged_nodes = RBC__PROJ_STAGED_NODES;
+    f->fuse_advection = 1;
     f->diff_jb = RBC__DIFF_BLOCK;
     while (f->diff_jb > RBC__DIFF_BLOCK / 8 && (long)f->diff_jb * cfg->nx > RBC__DIFF_CELLS) f->diff_jb /= 2;
     f->o2_start = RBC__O2_START;

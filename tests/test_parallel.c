@@ -244,10 +244,42 @@ static void test_parallel_pressure_stages(void)
     par_compare(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, "the staged pressure solve", 1);
 }
 
+/* the advection made inside the diffusion's row blocks (Q = 1 here: CFL
+   0.08) against the two stages apart (fuse_advection = 0), on 1 task (the
+   blocks pass their cell row on) and on 3 and 5 (a task's first block makes
+   its own): the same bits */
+static void test_parallel_fused_advection(void)
+{
+    static const int threads[] = {1, 3, 5};
+    rbc_sim *ref = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, 1, NULL);
+    int t;
+    if (!ref || !par_steps(ref, 12)) {
+        rbc_sim_destroy(ref);
+        return;
+    }
+    CHECK(rbc_fluid_stats_get(rbc_sim_fluid_const(ref)).advection_substeps == 1, "Q = %d, not 1: nothing fused",
+          rbc_fluid_stats_get(rbc_sim_fluid_const(ref)).advection_substeps);
+    for (t = 0; t < 3; ++t) {
+        par_pool pool = {0, 0};
+        rbc_sim *s = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, threads[t], threads[t] > 1 ? &pool : NULL);
+        if (!s) continue;
+        rbc_sim_fluid(s)->fuse_advection = 0;
+        if (par_steps(s, 12)) {
+            const int same = par_same(ref, s);
+            NOTE("the two stages apart on %d task(s) against the fused pass on 1: %s after 12 steps", threads[t],
+                 same ? "bit-identical" : "DIFFERENT");
+            CHECK(same, "advection apart on %d tasks differs from the fused pass", threads[t]);
+        }
+        rbc_sim_destroy(s);
+    }
+    rbc_sim_destroy(ref);
+}
+
 #define PARALLEL_TESTS                                                                                      \
     {"parallel: 1, 2, 3 and 5 tasks give bit-identical steps (Lie)", test_parallel_lie},                       \
         {"parallel: bit-identical under order 2 and the semi-implicit coupling", test_parallel_other_paths}, \
         {"parallel: threads set during a run, and refused when out of range", test_parallel_set},         \
         {"parallel: a failing step reports the same first failure on 1 and 3 tasks", test_parallel_failure}, \
         {"parallel: the diffusion's blocks of 16, 8 and 4 rows give the step of blocks of 32", test_parallel_block_rows}, \
-        {"parallel: the pressure solve's three stages on 2, 3 and 5 tasks give the step of one", test_parallel_pressure_stages},
+        {"parallel: the pressure solve's three stages on 2, 3 and 5 tasks give the step of one", test_parallel_pressure_stages}, \
+        {"parallel: the advection fused into the diffusion's blocks gives the step of the two stages apart", test_parallel_fused_advection},
