@@ -6200,6 +6200,11 @@ struct rbc__body {
                                 interpolation (the nodes have not moved) */
     rbc__ibw *wmid;          /* order 2: the weights at the midpoint X*  */
     int spread;              /* w valid                                  */
+    double *phi;             /* >>rotation: the nodes' polar angles at the
+                                committed positions about the centroid
+                                (phi_cx, phi_cy), valid when phi_ok */
+    double phi_cx, phi_cy;
+    int phi_ok;
     double contact_n;        /* the contact energy at the proposal, J/m  */
     double ext_fx, ext_fy;   /* the external force on the body, N/m      */
     rbc_cell_state state;    /* measures, energies, marker: the output   */
@@ -6842,7 +6847,7 @@ static int rbc__sim_new_body(rbc_sim *s, const rbc__body_kind *kind, int n, cons
     memset(b, 0, sizeof *b);
     b->kind = kind;
     b->n = n;
-    b->x = rbc__alloc_doubles(&s->mem, (12 + (size_t)kind->extra) * (size_t)n);
+    b->x = rbc__alloc_doubles(&s->mem, (13 + (size_t)kind->extra) * (size_t)n);
     b->w = (rbc__ibw *)rbc__alloc(&s->mem, sizeof(rbc__ibw) * 2 * (size_t)n);
     b->wmid = b->w ? b->w + n : NULL;
     if (!b->x || !b->w) {
@@ -6861,6 +6866,7 @@ static int rbc__sim_new_body(rbc_sim *s, const rbc__body_kind *kind, int n, cons
     b->fyn = b->x + 9 * n;
     b->uxn = b->x + 10 * n;
     b->uyn = b->x + 11 * n;
+    b->phi = b->x + (12 + (size_t)kind->extra) * (size_t)n; /* after the kind's own arrays */
     memcpy(b->x, x, sizeof(double) * (size_t)n);
     memcpy(b->y, y, sizeof(double) * (size_t)n);
     s->nbody += 1;
@@ -7378,20 +7384,30 @@ static int rbc__sim_move_all(rbc_sim *s, const rbc__lie_view *v, int which)
    2 pi/T, to the accuracy of the nodes' equal spacing in phase (an
    inextensible membrane's), at any instant and without waiting a whole
    turn as the marker needs. Each increment is below pi (a node turns far
-   less per step). */
+   less per step). The angles phi_i^n are the step before's phi_i^{n+1}:
+   its proposal became the committed nodes and their centroid the same
+   function of them, so they are kept (phi) rather than made again, the
+   same bits at half the atan2 calls (5-7 % of a crowded channel's step
+   were libm's). */
 static void rbc__body_rotation(rbc__body *b)
 {
     rbc_measures me;
+    const double cx0 = b->state.measures.cx, cy0 = b->state.measures.cy;
+    const int known = b->phi_ok && b->phi_cx == cx0 && b->phi_cy == cy0;
     double sum = 0;
     int i;
+    b->phi_ok = 0;
     if (rbc_polygon_measures(b->n, b->xn, b->yn, &me) != RBC_SUCCESS) return;
     for (i = 0; i < b->n; ++i) {
-        const double a0 = atan2(b->y[i] - b->state.measures.cy, b->x[i] - b->state.measures.cx);
-        double d = atan2(b->yn[i] - me.cy, b->xn[i] - me.cx) - a0;
+        const double a0 = known ? b->phi[i] : atan2(b->y[i] - cy0, b->x[i] - cx0);
+        const double a1 = atan2(b->yn[i] - me.cy, b->xn[i] - me.cx);
+        double d = a1 - a0;
         if (d > RBC__PI) d -= 2 * RBC__PI;
         else if (d <= -RBC__PI) d += 2 * RBC__PI;
         sum += d;
+        b->phi[i] = a1;
     }
+    b->phi_cx = me.cx, b->phi_cy = me.cy, b->phi_ok = 1;
     b->state.rotation_deg += sum / b->n * (180.0 / RBC__PI);
 }
 

@@ -352,10 +352,56 @@ static void test_rotation_measure(void)
     rbc_sim_destroy(s);
 }
 
+/* rotation_deg's increment, step by step, made here again from the
+   committed nodes before and after each step (their centroid by
+   rbc_polygon_measures, atan2, the wrap into (-pi, pi], the sum in node
+   order): the same bits over 60 steps of shear. The library keeps each
+   step's new angles for the next (>>rotation); a stale angle kept, or one
+   of the wrong nodes, shows here. */
+static void test_rotation_increments(void)
+{
+    rbc_sim *s = order2_cell_sim_k(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, 1e-6, 3e-10);
+    double px[256], py[256];
+    int k, i, n = 0, rc, same = 0;
+    if (!s) return;
+    rc = rbc_fluid_set_wall_speeds(rbc_sim_fluid(s), 2e-3, -2e-3);
+    for (k = 0; k < 60 && rc == RBC_SUCCESS; ++k) {
+        const double *x, *y;
+        rbc_cell_state st0, st;
+        rbc_measures m0, m1;
+        double sum = 0, want;
+        rbc_sim_cell_nodes(s, 0, &x, &y, &n);
+        if (n > 256) break;
+        memcpy(px, x, (size_t)n * sizeof *px);
+        memcpy(py, y, (size_t)n * sizeof *py);
+        rbc_sim_cell_state(s, 0, &st0);
+        if ((rc = rbc_sim_step(s)) != RBC_SUCCESS) break;
+        rbc_sim_cell_nodes(s, 0, &x, &y, &n);
+        rbc_sim_cell_state(s, 0, &st);
+        rbc_polygon_measures(n, px, py, &m0);
+        rbc_polygon_measures(n, x, y, &m1);
+        for (i = 0; i < n; ++i) {
+            const double a0 = atan2(py[i] - m0.cy, px[i] - m0.cx);
+            double d = atan2(y[i] - m1.cy, x[i] - m1.cx) - a0;
+            if (d > RBC__PI) d -= 2 * RBC__PI;
+            else if (d <= -RBC__PI) d += 2 * RBC__PI;
+            sum += d;
+        }
+        want = st0.rotation_deg + sum / n * (180.0 / RBC__PI);
+        same += memcmp(&want, &st.rotation_deg, sizeof want) == 0;
+    }
+    CHECK(rc == RBC_SUCCESS, "%s", rbc_sim_message(s));
+    CHECK(n > 0 && n <= 256, "a cell of %d nodes", n);
+    NOTE("%d of 60 steps: rotation_deg's increment bit-identical to the nodes' mean turn made again", same);
+    CHECK(same == 60, "%d of 60 increments differ", 60 - same);
+    rbc_sim_destroy(s);
+}
+
 #define ORDER2_TESTS                                                                                     \
     {"order2: the fluid converges at second order in dt (Lie at first)", test_order2_fluid},              \
         {"order2: a cell in shear converges at second order in dt (Lie at first)", test_order2_cell},    \
         {"order2: its steady state does not depend on dt", test_order2_steady},                           \
         {"order2, semi-implicit: checkpoint restart is bit-identical", test_order2_restart},                               \
         {"semi-implicit (lie, order2): a membrane 20 x stiffer is stable at 1 us", test_semi_implicit_stiff}, \
-        {"rotation_deg: no turn in a uniform flow, the flow's turn in shear", test_rotation_measure},
+        {"rotation_deg: no turn in a uniform flow, the flow's turn in shear", test_rotation_measure},      \
+        {"rotation_deg: each step's increment is the nodes' mean turn, bit for bit", test_rotation_increments},
