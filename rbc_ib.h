@@ -7387,8 +7387,8 @@ static int rbc__sim_move_all(rbc_sim *s, const rbc__lie_view *v, int which)
    less per step). The angles phi_i^n are the step before's phi_i^{n+1}:
    its proposal became the committed nodes and their centroid the same
    function of them, so they are kept (phi) rather than made again, the
-   same bits at half the atan2 calls (5-7 % of a crowded channel's step
-   were libm's). */
+   same bits at half the atan2 calls (atan2 was 4.5 % of a crowded
+   channel's step, 2.6 % now). */
 static void rbc__body_rotation(rbc__body *b)
 {
     rbc_measures me;
