@@ -245,30 +245,33 @@ static void test_parallel_pressure_stages(void)
 }
 
 /* the advection made inside the diffusion's row blocks (Q = 1 here: CFL
-   0.08) against the two stages apart (fuse_advection = 0), on 1 task (the
-   blocks pass their cell row on) and on 3 and 5 (a task's first block makes
-   its own): the same bits */
+   0.08, checked at every step) on 1 task (the blocks pass their cell row
+   on), on 3 and 5 (a task's first block makes its own) and on 3 in
+   reverse on one thread, against the two stages apart on 1 task
+   (fuse_advection = 0): the same bits */
 static void test_parallel_fused_advection(void)
 {
-    static const int threads[] = {1, 3, 5};
+    static const int threads[] = {1, 3, 5, 3};
     rbc_sim *ref = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, 1, NULL);
-    int t;
-    if (!ref || !par_steps(ref, 12)) {
-        rbc_sim_destroy(ref);
-        return;
+    int t, k, q1 = 0;
+    if (!ref) return;
+    rbc_sim_fluid(ref)->fuse_advection = 0;
+    for (k = 0; k < 12; ++k) {
+        if (!par_steps(ref, 1)) break;
+        q1 += rbc_fluid_stats_get(rbc_sim_fluid_const(ref)).advection_substeps == 1;
     }
-    CHECK(rbc_fluid_stats_get(rbc_sim_fluid_const(ref)).advection_substeps == 1, "Q = %d, not 1: nothing fused",
-          rbc_fluid_stats_get(rbc_sim_fluid_const(ref)).advection_substeps);
-    for (t = 0; t < 3; ++t) {
+    CHECK(q1 == 12, "Q = 1 in %d of 12 steps: the fused pass would not run in all", q1);
+    for (t = 0; t < 4 && k == 12; ++t) {
         par_pool pool = {0, 0};
-        rbc_sim *s = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, threads[t], threads[t] > 1 ? &pool : NULL);
+        rbc_sim *s;
+        pool.reverse = t == 3;
+        s = par_sim(RBC_SCHEME_LIE, RBC_COUPLING_EXPLICIT, threads[t], threads[t] > 1 ? &pool : NULL);
         if (!s) continue;
-        rbc_sim_fluid(s)->fuse_advection = 0;
         if (par_steps(s, 12)) {
             const int same = par_same(ref, s);
-            NOTE("the two stages apart on %d task(s) against the fused pass on 1: %s after 12 steps", threads[t],
-                 same ? "bit-identical" : "DIFFERENT");
-            CHECK(same, "advection apart on %d tasks differs from the fused pass", threads[t]);
+            NOTE("the fused pass on %d task(s)%s against the two stages apart on 1: %s after 12 steps", threads[t],
+                 t == 3 ? " in reverse on one thread" : "", same ? "bit-identical" : "DIFFERENT");
+            CHECK(same, "the fused pass on %d tasks differs from the two stages apart", threads[t]);
         }
         rbc_sim_destroy(s);
     }
