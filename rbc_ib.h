@@ -6205,6 +6205,9 @@ struct rbc__body {
                                 (phi_cx, phi_cy), valid when phi_ok */
     double phi_cx, phi_cy;
     int phi_ok;
+    rbc_measures meas_next;  /* the proposal's measures, made by the rotation
+                                for update_state right after (meas_next_ok) */
+    int meas_next_ok;
     double contact_n;        /* the contact energy at the proposal, J/m  */
     double ext_fx, ext_fy;   /* the external force on the body, N/m      */
     rbc_cell_state state;    /* measures, energies, marker: the output   */
@@ -6267,6 +6270,19 @@ static int rbc__membrane_body_check(const rbc__body *b, const rbc__mem *mem, int
     return rc;
 }
 
+/* the committed nodes' measures (0 when they have none): those the
+   rotation made of the proposal just copied to them, else made here */
+static int rbc__body_measures(rbc__body *b, rbc_measures *me)
+{
+    const int known = b->meas_next_ok;
+    b->meas_next_ok = 0;
+    if (known) {
+        *me = b->meas_next;
+        return 1;
+    }
+    return rbc_polygon_measures(b->n, b->x, b->y, me) == RBC_SUCCESS;
+}
+
 /* the committed energy, the measures, and the marker: the polar angle of
    node 0 about the centroid, unwrapped. The increment is wrapped into
    (-pi, pi] with one fmod and at most one correction, so no loop whose
@@ -6276,7 +6292,7 @@ static void rbc__membrane_body_update_state(rbc__body *b)
     rbc_measures me;
     double a, d;
     b->state.energy = b->as.membrane.energy_n;
-    if (rbc_polygon_measures(b->n, b->x, b->y, &me) != RBC_SUCCESS) return;
+    if (!rbc__body_measures(b, &me)) return;
     b->state.measures = me;
     a = atan2(b->y[0] - me.cy, b->x[0] - me.cx);
     d = fmod(a - b->as.membrane.marker_prev, 2 * RBC__PI);
@@ -6458,7 +6474,7 @@ static void rbc__rigid_body_update_state(rbc__body *b)
     memset(&b->state.energy, 0, sizeof b->state.energy);
     b->state.energy.stretch = b->state.energy.total = r->energy_n; /* the tethers' */
     b->state.marker_deg = (r->theta + r->phi0) * (180.0 / RBC__PI);
-    if (rbc_polygon_measures(b->n, b->x, b->y, &me) == RBC_SUCCESS) b->state.measures = me;
+    if (rbc__body_measures(b, &me)) b->state.measures = me;
 }
 
 static void rbc__rigid_body_save(rbc__buf *buf, const rbc__body *b, int part)
@@ -7396,7 +7412,7 @@ static void rbc__body_rotation(rbc__body *b)
     const int known = b->phi_ok && b->phi_cx == cx0 && b->phi_cy == cy0;
     double sum = 0;
     int i;
-    b->phi_ok = 0;
+    b->phi_ok = 0, b->meas_next_ok = 0;
     if (rbc_polygon_measures(b->n, b->xn, b->yn, &me) != RBC_SUCCESS) return;
     for (i = 0; i < b->n; ++i) {
         const double a0 = known ? b->phi[i] : atan2(b->y[i] - cy0, b->x[i] - cx0);
@@ -7408,6 +7424,7 @@ static void rbc__body_rotation(rbc__body *b)
         b->phi[i] = a1;
     }
     b->phi_cx = me.cx, b->phi_cy = me.cy, b->phi_ok = 1;
+    b->meas_next = me, b->meas_next_ok = 1; /* the committed nodes' once copied */
     b->state.rotation_deg += sum / b->n * (180.0 / RBC__PI);
 }
 
