@@ -6201,9 +6201,8 @@ struct rbc__body {
     rbc__ibw *wmid;          /* order 2: the weights at the midpoint X*  */
     int spread;              /* w valid                                  */
     double *phi;             /* >>rotation: the nodes' polar angles at the
-                                committed positions about the centroid
-                                (phi_cx, phi_cy), valid when phi_ok */
-    double phi_cx, phi_cy;
+                                committed positions about their centroid
+                                (state.measures), valid when phi_ok */
     int phi_ok;
     rbc_measures meas_next;  /* the proposal's measures, made by the rotation
                                 for update_state right after (meas_next_ok) */
@@ -7409,7 +7408,7 @@ static void rbc__body_rotation(rbc__body *b)
 {
     rbc_measures me;
     const double cx0 = b->state.measures.cx, cy0 = b->state.measures.cy;
-    const int known = b->phi_ok && b->phi_cx == cx0 && b->phi_cy == cy0;
+    const int known = b->phi_ok; /* 0 for a new or a loaded body (zeroed) */
     double sum = 0;
     int i;
     b->phi_ok = 0, b->meas_next_ok = 0;
@@ -7423,7 +7422,7 @@ static void rbc__body_rotation(rbc__body *b)
         sum += d;
         b->phi[i] = a1;
     }
-    b->phi_cx = me.cx, b->phi_cy = me.cy, b->phi_ok = 1;
+    b->phi_ok = 1;
     b->meas_next = me, b->meas_next_ok = 1; /* the committed nodes' once copied */
     b->state.rotation_deg += sum / b->n * (180.0 / RBC__PI);
 }
