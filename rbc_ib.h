@@ -2289,11 +2289,11 @@ static int rbc__proj_factor_fast(rbc_fluid *f)
 }
 
 /* Three parallel stages (>>parallel) on fixed blocks: groups of
-   RBC__PROJ_ROWS rows J (into z, the forward DFT in x batched over the
-   group's J), groups of RBC__MODE_BLOCK modes k <= ncx/2 (to [J][re/im][k],
+   RBC__PROJ_ROWS rows J (into z, two rows a complex line, the forward DFT
+   in x batched over the group's lines), groups of RBC__MODE_BLOCK modes k <= ncx/2 (to [J][re/im][k],
    the sweeps, back, the conjugate modes ncx - k), the row groups again
    (the inverse DFT, out). */
-#define RBC__PROJ_ROWS 16
+#define RBC__PROJ_ROWS 32
 typedef struct rbc__proj_job {
     const rbc_fluid *f;
     double *psi, *a, *b; /* a: the spectrum [k][re/im][J]; b: the other buffer */
@@ -2308,53 +2308,76 @@ static int rbc__proj_group(int ncy, int g, int *Jn)
 }
 
 /* The copies both solves make, into and out of the DFT's lines (element I
-   of line j at z[2 ld I + j], its imaginary part ld further): the rows
-   J0 .. J0 + Jn - 1 of psi in (imaginary part 0) and out (/ ncx, the real
-   part); the lines' modes k0 .. k1 - 1 to the spectrum [j][re/im][k] of n
-   rows, and back with the conjugates ncx - k of modes k >= 1. */
+   of line j at z[2 ld I + j], its imaginary part ld further). The data are
+   real, so two rows ride on one complex line: of a group's Jn rows, row j
+   < H = ceil(Jn/2) is line j's real part and row H + j its imaginary part
+   (0 past the group), and one complex DFT of H lines transforms both. With
+   Z the line's DFT and kc = (ncx - k) mod ncx, the rows' own DFTs are
+       2 A_k = Z_k + conj Z_kc,   2 B_k = -i (Z_k - conj Z_kc),
+   put into the spectrum [j][re/im][k] (modes k0 .. k1 - 1, n rows) times
+   2: the solve is linear, and the way out divides by 2 ncx. Back, a line
+   is Z_k = A_k + i B_k and Z_kc = conj A_k + i conj B_k for k >= 1; its
+   inverse DFT has row j in the real part and row H + j in the imaginary. */
+static int rbc__proj_lines(int Jn) { return (Jn + 1) / 2; }
+
 static void rbc__proj_psi_in(const double *psi, int ncx, int J0, int Jn, double *z, size_t ld)
 {
+    const int H = rbc__proj_lines(Jn);
     int I, j;
     for (I = 0; I < ncx; ++I)
-        for (j = 0; j < Jn; ++j) {
+        for (j = 0; j < H; ++j) {
             z[2 * ld * I + j] = psi[(J0 + j) * ncx + I];
-            z[2 * ld * I + ld + j] = 0.0;
+            z[2 * ld * I + ld + j] = H + j < Jn ? psi[(J0 + H + j) * ncx + I] : 0.0;
         }
 }
 
 static void rbc__proj_psi_out(const double *z, size_t ld, int ncx, int J0, int Jn, double *psi)
 {
+    const int H = rbc__proj_lines(Jn);
+    const double scale = 2.0 * ncx;
     int I, j;
-    for (j = 0; j < Jn; ++j)
-        for (I = 0; I < ncx; ++I) psi[(J0 + j) * ncx + I] = z[2 * ld * I + j] / ncx;
+    for (j = 0; j < Jn; ++j) {
+        const double *zl = j < H ? z + j : z + ld + (j - H);
+        for (I = 0; I < ncx; ++I) psi[(J0 + j) * ncx + I] = zl[2 * ld * I] / scale;
+    }
 }
 
-static void rbc__proj_to_spectrum(const double *z, size_t ld, int n, int k0, int k1, int nmode, double *spec)
+/* a group's lines z (Jn rows) to its rows of the spectrum, modes k0 .. k1 - 1 */
+static void rbc__proj_to_spectrum(const double *z, size_t ld, int Jn, int k0, int k1, int nmode, int ncx,
+                                  double *spec)
 {
+    const int H = rbc__proj_lines(Jn);
     int j, k;
-    for (j = 0; j < n; ++j)
+    for (j = 0; j < H; ++j) {
+        double *sa = spec + (size_t)2 * nmode * j, *sb = spec + (size_t)2 * nmode * (H + j);
+        const int pair = H + j < Jn;
         for (k = k0; k < k1; ++k) {
-            spec[(size_t)2 * nmode * j + k] = z[2 * ld * k + j];
-            spec[(size_t)2 * nmode * j + nmode + k] = z[2 * ld * k + ld + j];
+            const size_t kc = (size_t)(k ? ncx - k : 0);
+            const double zr = z[2 * ld * k + j], zi = z[2 * ld * k + ld + j];
+            const double cr = z[2 * ld * kc + j], ci = z[2 * ld * kc + ld + j];
+            sa[k] = zr + cr, sa[nmode + k] = zi - ci;
+            if (pair) sb[k] = zi + ci, sb[nmode + k] = cr - zr;
         }
+    }
 }
 
-static void rbc__proj_from_spectrum(const double *spec, int nmode, int n, int k0, int k1, int ncx, double *z,
+/* a group's rows of the spectrum, modes k0 .. k1 - 1, to its lines z, with
+   the conjugate modes ncx - k of modes k >= 1 */
+static void rbc__proj_from_spectrum(const double *spec, int nmode, int Jn, int k0, int k1, int ncx, double *z,
                                     size_t ld)
 {
+    const int H = rbc__proj_lines(Jn);
     int j, k;
     for (k = k0; k < k1; ++k) {
         double *zr = z + 2 * ld * k, *zi = zr + ld;
-        for (j = 0; j < n; ++j) {
-            zr[j] = spec[(size_t)2 * nmode * j + k];
-            zi[j] = spec[(size_t)2 * nmode * j + nmode + k];
-        }
-        if (k >= 1 && ncx - k >= nmode) { /* mode ncx - k is the conjugate */
-            double *cr = z + 2 * ld * (ncx - k), *ci = cr + ld;
-            for (j = 0; j < n; ++j) {
-                cr[j] = zr[j];
-                ci[j] = -zi[j];
-            }
+        const int conj = k >= 1 && ncx - k >= nmode;
+        double *cr = conj ? z + 2 * ld * (size_t)(ncx - k) : zr, *ci = cr + ld;
+        for (j = 0; j < H; ++j) {
+            const double *sa = spec + (size_t)2 * nmode * j, *sb = spec + (size_t)2 * nmode * (H + j);
+            const int pair = H + j < Jn;
+            const double ar = sa[k], ai = sa[nmode + k], br = pair ? sb[k] : 0.0, bi = pair ? sb[nmode + k] : 0.0;
+            zr[j] = ar - bi, zi[j] = ai + br;
+            if (conj) cr[j] = ar + bi, ci[j] = br - ai;
         }
     }
 }
@@ -2369,7 +2392,7 @@ static void rbc__proj_fwd_rows(void *ctx, int g0, int g1, double *work)
         int Jn;
         const int J0 = rbc__proj_group(ncy, g, &Jn);
         rbc__proj_psi_in(q->psi, ncx, J0, Jn, q->f->zbuf[0] + J0, (size_t)ncy);
-        rbc__fft_run_pp(&q->f->fft_coarse, q->f->zbuf[0] + J0, q->f->zbuf[1] + J0, Jn, ncy, 0);
+        rbc__fft_run_pp(&q->f->fft_coarse, q->f->zbuf[0] + J0, q->f->zbuf[1] + J0, rbc__proj_lines(Jn), ncy, 0);
     }
 }
 
@@ -2377,19 +2400,26 @@ static void rbc__proj_sweep_modes(void *ctx, int c0, int c1, double *work)
 {
     const rbc__proj_job *q = (const rbc__proj_job *)ctx;
     const rbc_fluid *f = q->f;
-    const int ncx = f->ncx, ncy = f->ncy, nmode = ncx / 2 + 1;
+    const int ncx = f->ncx, ncy = f->ncy, nmode = ncx / 2 + 1, nrow = (ncy + RBC__PROJ_ROWS - 1) / RBC__PROJ_ROWS;
+    const size_t row = (size_t)2 * nmode;
     double *a = q->a, *b = q->b;
-    int c;
+    int c, g, Jn;
     (void)work;
     for (c = c0; c < c1; ++c) {
         const int k0 = c * RBC__MODE_BLOCK, k1 = nmode - k0 < RBC__MODE_BLOCK ? nmode : k0 + RBC__MODE_BLOCK;
         const size_t o = (size_t)k0;
-        rbc__proj_to_spectrum(a, (size_t)ncy, ncy, k0, k1, nmode, b);
+        for (g = 0; g < nrow; ++g) {
+            const int J0 = rbc__proj_group(ncy, g, &Jn);
+            rbc__proj_to_spectrum(a + J0, (size_t)ncy, Jn, k0, k1, nmode, ncx, b + row * J0);
+        }
         if (k0 == 0) b[0] = b[nmode] = 0.0; /* mode 0, the pinned node */
         rbc__chol5_sweep_modes(ncy, nmode, k1 - k0, b + o, f->proj_u + o, f->proj_u + f->proj_ustride + o,
                                f->proj_u + 2 * f->proj_ustride + o, f->proj_u + 3 * f->proj_ustride + o,
                                f->proj_invd + o);
-        rbc__proj_from_spectrum(b, nmode, ncy, k0, k1, ncx, a, (size_t)ncy);
+        for (g = 0; g < nrow; ++g) {
+            const int J0 = rbc__proj_group(ncy, g, &Jn);
+            rbc__proj_from_spectrum(b + row * J0, nmode, Jn, k0, k1, ncx, a + J0, (size_t)ncy);
+        }
     }
 }
 
@@ -2402,14 +2432,14 @@ static void rbc__proj_inv_rows(void *ctx, int g0, int g1, double *work)
     for (g = g0; g < g1; ++g) {
         int Jn;
         const int J0 = rbc__proj_group(ncy, g, &Jn);
-        const double *r = rbc__fft_run_pp(&q->f->fft_coarse, q->a + J0, q->b + J0, Jn, ncy, 1);
+        const double *r = rbc__fft_run_pp(&q->f->fft_coarse, q->a + J0, q->b + J0, rbc__proj_lines(Jn), ncy, 1);
         rbc__proj_psi_out(r, (size_t)ncy, ncx, J0, Jn, q->psi);
     }
 }
 
 /* One task: the sweeps inside the row groups, as the diffusion's blocks
    (>>diffusion). Group by group upwards: the rows' forward DFT in a group
-   buffer G [I][re/im][j] (of RBC__PROJ_ROWS j), its modes k <= ncx/2 moved
+   buffer G [I][re/im][j] (of RBC__PROJ_ROWS / 2 lines j), its modes k <= ncx/2 moved
    to the spectrum S [J][re/im][k], swept forward; then group by group
    downwards: swept backward, back into G (with the conjugate modes), the
    inverse DFT, out. Every number sees the same operations as on the three
@@ -2418,18 +2448,18 @@ static void rbc__proj_inv_rows(void *ctx, int g0, int g1, double *work)
 static void rbc__proj_solve_grouped(rbc_fluid *f, double *psi)
 {
     const int ncx = f->ncx, ncy = f->ncy, nmode = ncx / 2 + 1, R = RBC__PROJ_ROWS;
-    const int nrow = (ncy + R - 1) / R;
+    const int nrow = (ncy + R - 1) / R, ld = rbc__proj_lines(R);
     const size_t row = (size_t)2 * nmode;
-    double *G = f->task_work, *Gs = G + (size_t)2 * R * ncx, *S = f->zbuf[0];
+    double *G = f->task_work, *Gs = G + (size_t)2 * ld * ncx, *S = f->zbuf[0];
     const double *u1r = f->proj_u, *u1i = u1r + f->proj_ustride, *u2r = u1i + f->proj_ustride,
                  *u2i = u2r + f->proj_ustride;
     int g;
     for (g = 0; g < nrow; ++g) {
         int Jn;
         const int J0 = rbc__proj_group(ncy, g, &Jn);
-        rbc__proj_psi_in(psi, ncx, J0, Jn, G, (size_t)R);
-        rbc__proj_to_spectrum(rbc__fft_run_pp(&f->fft_coarse, G, Gs, Jn, R, 0), (size_t)R, Jn, 0, nmode, nmode,
-                              S + row * J0);
+        rbc__proj_psi_in(psi, ncx, J0, Jn, G, (size_t)ld);
+        rbc__proj_to_spectrum(rbc__fft_run_pp(&f->fft_coarse, G, Gs, rbc__proj_lines(Jn), ld, 0), (size_t)ld, Jn, 0,
+                              nmode, nmode, ncx, S + row * J0);
         if (J0 == 0) S[0] = S[nmode] = 0.0; /* mode 0, the pinned node */
         rbc__chol5_forward(J0, J0 + Jn, nmode, nmode, S, u1r, u1i, u2r, u2i, f->proj_invd);
     }
@@ -2437,8 +2467,9 @@ static void rbc__proj_solve_grouped(rbc_fluid *f, double *psi)
         int Jn;
         const int J0 = rbc__proj_group(ncy, g, &Jn);
         rbc__chol5_backward(J0, J0 + Jn, ncy, nmode, nmode, S, u1r, u1i, u2r, u2i, f->proj_invd);
-        rbc__proj_from_spectrum(S + row * J0, nmode, Jn, 0, nmode, ncx, G, (size_t)R);
-        rbc__proj_psi_out(rbc__fft_run_pp(&f->fft_coarse, G, Gs, Jn, R, 1), (size_t)R, ncx, J0, Jn, psi);
+        rbc__proj_from_spectrum(S + row * J0, nmode, Jn, 0, nmode, ncx, G, (size_t)ld);
+        rbc__proj_psi_out(rbc__fft_run_pp(&f->fft_coarse, G, Gs, rbc__proj_lines(Jn), ld, 1), (size_t)ld, ncx, J0, Jn,
+                          psi);
     }
 }
 
@@ -6049,19 +6080,42 @@ typedef struct rbc__ibw {
     double wx[4], wy[4]; /* weights, each set sums to 1          */
 } rbc__ibw;
 
+/* s = sin(pi u/2), c = cos(pi u/2) for u in [0, 1], the kernel's only
+   transcendentals: with t = pi/2 (u - 1/2) in [-pi/4, pi/4] (u - 1/2 is
+   exact), sin(t + pi/4) = (cos t + sin t)/sqrt 2, cos(t + pi/4) = (cos t -
+   sin t)/sqrt 2, and sin t, cos t by their Taylor series to t^17, t^16: the
+   first terms left out are below |t|^19/19! < 1e-19 and |t|^18/18! < 3e-18,
+   so the error is the rounding, a few 1e-16 (tests: against libm). Two
+   libm sincos calls a node were 7 % of a dense suspension's step. */
+static void rbc__sincos_quarter(double u, double *s, double *c)
+{
+    const double t = 0.5 * RBC__PI * (u - 0.5), z = t * t;
+    const double st =
+        t + t * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 + z * (-1.0 / 39916800 +
+            z * (1.0 / 6227020800.0 + z * (-1.0 / 1307674368000.0 + z * (1.0 / 355687428096000.0))))))));
+    const double ct =
+        1.0 + z * (-1.0 / 2 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 + z * (-1.0 / 3628800 +
+            z * (1.0 / 479001600 + z * (-1.0 / 87178291200.0 + z * (1.0 / 20922789888000.0))))))));
+    const double r = 0.70710678118654752440; /* 1/sqrt 2 */
+    *s = (ct + st) * r;
+    *c = (ct - st) * r;
+}
+
 static void rbc__ib_weights(const rbc__grid *g, double X, double Y, rbc__ibw *w)
 {
     const double h = g->h, L = g->length;
     const double Xw = fmod(X, L) + (X < 0 ? L : 0); /* periodic: into [0, L), exact */
     const double xs = Xw / h, ys = Y / h, fxl = floor(xs), fyl = floor(ys);
-    const double tx = 0.5 * RBC__PI * (1.0 + xs - fxl), ty = 0.5 * RBC__PI * (1.0 + ys - fyl);
-    const double cx = cos(tx), sx = sin(tx), cy = cos(ty), sy = sin(ty);
-    double sum = 0;
+    double cx, sx, cy, sy, sum = 0;
     int k;
     w->i0 = (int)fxl - 1; /* in [-1, nx] */
     if (w->i0 < 0) w->i0 += g->nx;
     if (w->i0 >= g->nx) w->i0 -= g->nx;
     w->j0 = (int)fyl - 1;
+    /* the angle pi/2 (1 + u) of grid point i0: cos = -sin(pi u/2), sin = cos(pi u/2) */
+    rbc__sincos_quarter(xs - fxl, &cx, &sx);
+    rbc__sincos_quarter(ys - fyl, &cy, &sy);
+    cx = -cx, cy = -cy;
     w->wx[0] = 0.25 * (1 + cx);
     w->wx[1] = 0.25 * (1 + sx);
     w->wx[2] = 0.25 * (1 - cx);
@@ -9311,7 +9365,11 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
             tens of per cent): the direct length-p DFT cleared whole rows
             of the pressure solve's buffers, which hold every row group's
             columns (on several tasks, a race). The grids of the studies
-            (nx/2 of 2, 3 and 5 alone) were not affected.
+            (nx/2 of 2, 3 and 5 alone) were not affected. Changed in
+            round-off only (tests/ref/ rewritten): the pressure solve
+            transforms two real rows as one complex line, half the DFTs;
+            the kernel's sine and cosine are a series on a quarter turn
+            (rbc__sincos_quarter), not libm's sin and cos.
      0.2.0  the Lie step as named stages with one force hook (rbc_fluid_step
             and rbc_sim_step share it); immersed bodies behind a per-kind
             table (the membrane the first kind); checkpoint version 2 (kind

@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
 # Regression against stored results: the runner's series.csv and
 # cells_final.csv for a short shear and a short Poiseuille run must equal,
-# byte for byte, the files in tests/ref/ (written by the code of 2026-12,
-# before the stage/body redesign). The method is deterministic, so any
-# difference is a change of the numerics, not noise.
+# byte for byte, the files in tests/ref/. They were written by the code of
+# 2026-12, before the stage/body redesign, and rewritten on 2026-12-24 when
+# two changes moved the round-off: the pressure solve's two real rows a
+# complex DFT line, and the kernel's sine and cosine from a series. The new
+# files agree with the old in every number to 3e-14 relative, but two
+# energies of small deviations squared: e_stretch to 1.6e-13 and e_area to
+# 1.2e-10 (the area is held to 1e-6). The method is
+# deterministic, so any difference is a change of the numerics, not noise.
 set -u
 run=${1:-build/rbc_run}
 out=${2:-build/ref_check}

@@ -256,6 +256,31 @@ static void test_ib_kernel(void)
     }
     NOTE("partition of unity: max |sum h^2 D - 1| = %.1e over 2000 points", worst);
     CHECK(worst <= 1e-15, "sum h^2 D_h - 1 = %.3g", worst);
+    {
+        /* each weight is h delta_h at its grid point's distance r (in h),
+           (1 + cos(pi r/2))/4 by libm: the kernel's own sine and cosine
+           (a series, rbc__sincos_quarter) are exact to a few 1e-16, so a
+           weight is to 1e-16 (measured 1.7e-16); 1e-15 still sees the
+           series without its t^15 term (weights off by 4e-15). Points
+           away from the walls, in [0, L), and r from the same
+           u = X/h - floor(X/h). */
+        double werr = 0;
+        for (t = 0; t < 2000; ++t) {
+            const double x = (0.5 + 0.5 * test_rand(&seed)) * c.length;
+            const double y = c.height * (0.5 + 0.25 * test_rand(&seed));
+            const double xs = x / g.h, ys = y / g.h, ux = xs - floor(xs), uy = ys - floor(ys);
+            rbc__ibw w;
+            rbc__ib_weights(&g, x, y, &w);
+            CHECK(w.i0 == ((int)floor(xs) + g.nx - 1) % g.nx && w.j0 == (int)floor(ys) - 1,
+                  "first grid point (%d, %d) for (%.17g, %.17g)", w.i0, w.j0, x, y);
+            for (b = 0; b < 4; ++b) {
+                werr = fmax(werr, fabs(w.wx[b] - 0.25 * (1 + cos(0.5 * RBC__PI * (ux + 1 - b)))));
+                werr = fmax(werr, fabs(w.wy[b] - 0.25 * (1 + cos(0.5 * RBC__PI * (uy + 1 - b)))));
+            }
+        }
+        NOTE("weights against (1 + cos(pi r/2))/4: max error %.1e over 2000 points", werr);
+        CHECK(werr <= 1e-15, "a weight is off the kernel by %.3g", werr);
+    }
     random_velocity(f, 5, 1.0);
     memset(f->fx, 0, sizeof(double) * f->nnode);
     memset(f->fy, 0, sizeof(double) * f->nnode);
