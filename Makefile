@@ -245,7 +245,7 @@ validate: $(B)/validate $(B)/rbc_run
 	@bash tools/jeffery.sh
 
 # every experiment of the paper at its resolution, the viscosity-ratio sweep and platelet
-# margination (tools/margination.sh, ~12 min alone): figures/ and VALIDATION.md (~33 min, 2 cores)
+# margination (tools/margination.sh, ~10 min alone): figures/ and VALIDATION.md (~31 min, 2 cores)
 paper: $(B)/rbc_run
 	@bash tools/paper.sh
 

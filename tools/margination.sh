@@ -13,7 +13,7 @@
 # cell-free layer here, VALIDATION.md's rheology table); at the end the
 # platelets' distribution across the channel over the last third of the run,
 # beside the red cells' Hct(y). Writes FIGURES/margination_*.png and prints
-# the VALIDATION.md section. ~12 min on 2 cores (the two runs side by side).
+# the VALIDATION.md section. ~10 min on 2 cores (the two runs side by side).
 set -u
 top=$(cd "$(dirname "$0")/.." && pwd)
 run=$top/build/rbc_run
