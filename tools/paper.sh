@@ -566,5 +566,7 @@ rm -f VALIDATION.rheology.tmp
 # the whole make paper's wall time (SKIP_RUNS=1: the one of the last full run)
 [ "${SKIP_RUNS:-0}" != 1 ] && echo $(( $(date +%s) - t0 )) > "$O/total_s"
 sed -i "s/@TOTAL@/$(cat "$O/total_s" 2>/dev/null || echo "?")/" VALIDATION.md.tmp
+# one blank line between sections (a kept section brings its own): runs of them squeezed
+cat -s VALIDATION.md.tmp > VALIDATION.md.tmp2 && mv VALIDATION.md.tmp2 VALIDATION.md.tmp
 mv VALIDATION.md.tmp VALIDATION.md
 echo "paper: wrote VALIDATION.md and $(ls $F/*.png 2>/dev/null | wc -l) figures in $F/ ($(( $(date +%s) - t0 )) s in all)"
