@@ -682,24 +682,26 @@ static void fast_vs_reference(int nx, int ny, int threads)
     rbc_fluid_destroy(b);
 }
 
-/* 30 x 20: ny - 1 = 19, the diffusion's last block partial. 28 x 40: the
-   radix 7 of nx = 4 x 7 and ncx = 2 x 7 takes the direct length-p DFT, and
-   ncy = 21 makes two row groups of the pressure solve, which share its
-   buffers (a DFT that cleared a whole buffer row once wiped the other
-   group's columns), on one task and on three. Then grid shapes whose nx
-   and nx/2 take every radix (2, 3, 4, 5, 8, 7, 11, 13, 23, 41 direct)
-   and whose ny makes one pressure row group, two, or three with a last
-   one of 2 rows, on one task and on three (a sweep of 230 shapes in
+/* 30 x 20: ny - 1 = 19, the diffusion's last block partial, and ncy = 11
+   pressure rows, so the last of the 6 lines of its row group (two rows a
+   line) carries one row. 28 x 72: the radix 7 of nx = 4 x 7 and ncx = 2 x
+   7 takes the direct length-p DFT, and ncy = 37 makes two row groups of
+   the pressure solve (32 rows and 5), which share its buffers (a DFT that
+   cleared a whole buffer row once wiped the other group's columns), on one
+   task and on three. Then grid shapes whose nx and nx/2 take every radix
+   (2, 3, 4, 5, 8, 7, 11, 13, 23, 41 direct) and whose ny makes one
+   pressure row group (of 3 rows or 18), two (the last of 2 rows) or three
+   (the last of 2), on one task and on three (a sweep of 230 shapes in
    development found nothing more). */
 static void test_fast_vs_reference(void)
 {
-    static const int nxs[] = {10, 22, 26, 46, 56, 82}, nys[] = {4, 34, 66};
+    static const int nxs[] = {10, 22, 26, 46, 56, 82}, nys[] = {4, 34, 66, 130};
     int a, b;
     fast_vs_reference(30, 20, 1);
-    fast_vs_reference(28, 40, 1);
-    fast_vs_reference(28, 40, 3);
+    fast_vs_reference(28, 72, 1);
+    fast_vs_reference(28, 72, 3);
     for (a = 0; a < 6; ++a)
-        for (b = 0; b < 3; ++b) {
+        for (b = 0; b < 4; ++b) {
             fast_vs_reference(nxs[a], nys[b], 1);
             fast_vs_reference(nxs[a], nys[b], 3);
         }
