@@ -2290,9 +2290,9 @@ static int rbc__proj_factor_fast(rbc_fluid *f)
 
 /* Three parallel stages (>>parallel) on fixed blocks: groups of
    RBC__PROJ_ROWS rows J (into z, two rows a complex line, the forward DFT
-   in x batched over the group's lines), groups of RBC__MODE_BLOCK modes k <= ncx/2 (to [J][re/im][k],
-   the sweeps, back, the conjugate modes ncx - k), the row groups again
-   (the inverse DFT, out). */
+   in x batched over the group's lines), groups of RBC__MODE_BLOCK modes
+   k <= ncx/2 (to [J][re/im][k], the sweeps, back, the conjugate modes
+   ncx - k), the row groups again (the inverse DFT, out). */
 #define RBC__PROJ_ROWS 32
 typedef struct rbc__proj_job {
     const rbc_fluid *f;
@@ -2314,7 +2314,7 @@ static int rbc__proj_group(int ncy, int g, int *Jn)
    (0 past the group), and one complex DFT of H lines transforms both. With
    Z the line's DFT and kc = (ncx - k) mod ncx, the rows' own DFTs are
        2 A_k = Z_k + conj Z_kc,   2 B_k = -i (Z_k - conj Z_kc),
-   put into the spectrum [j][re/im][k] (modes k0 .. k1 - 1, n rows) times
+   put into the spectrum [j][re/im][k] (modes k0 .. k1 - 1, Jn rows) times
    2: the solve is linear, and the way out divides by 2 ncx. Back, a line
    is Z_k = A_k + i B_k and Z_kc = conj A_k + i conj B_k for k >= 1; its
    inverse DFT has row j in the real part and row H + j in the imaginary. */
