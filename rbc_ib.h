@@ -6106,24 +6106,24 @@ static void rbc__ib_weights(const rbc__grid *g, double X, double Y, rbc__ibw *w)
     const double h = g->h, L = g->length;
     const double Xw = fmod(X, L) + (X < 0 ? L : 0); /* periodic: into [0, L), exact */
     const double xs = Xw / h, ys = Y / h, fxl = floor(xs), fyl = floor(ys);
-    double cx, sx, cy, sy, sum = 0;
+    double sx, cx, sy, cy, sum = 0; /* sin and cos of pi u/2, u the node's offset in its cell */
     int k;
     w->i0 = (int)fxl - 1; /* in [-1, nx] */
     if (w->i0 < 0) w->i0 += g->nx;
     if (w->i0 >= g->nx) w->i0 -= g->nx;
     w->j0 = (int)fyl - 1;
-    /* the angle pi/2 (1 + u) of grid point i0: cos = -sin(pi u/2), sin = cos(pi u/2) */
-    rbc__sincos_quarter(xs - fxl, &cx, &sx);
-    rbc__sincos_quarter(ys - fyl, &cy, &sy);
-    cx = -cx, cy = -cy;
-    w->wx[0] = 0.25 * (1 + cx);
-    w->wx[1] = 0.25 * (1 + sx);
-    w->wx[2] = 0.25 * (1 - cx);
-    w->wx[3] = 0.25 * (1 - sx);
-    w->wy[0] = 0.25 * (1 + cy);
-    w->wy[1] = 0.25 * (1 + sy);
-    w->wy[2] = 0.25 * (1 - cy);
-    w->wy[3] = 0.25 * (1 - sy);
+    /* grid point i0 + b lies r = u + 1 - b from the node: 1 + cos(pi r/2) is
+       1 - sin, 1 + cos, 1 + sin, 1 - cos of pi u/2 for b = 0 .. 3 */
+    rbc__sincos_quarter(xs - fxl, &sx, &cx);
+    rbc__sincos_quarter(ys - fyl, &sy, &cy);
+    w->wx[0] = 0.25 * (1 - sx);
+    w->wx[1] = 0.25 * (1 + cx);
+    w->wx[2] = 0.25 * (1 + sx);
+    w->wx[3] = 0.25 * (1 - cx);
+    w->wy[0] = 0.25 * (1 - sy);
+    w->wy[1] = 0.25 * (1 + cy);
+    w->wy[2] = 0.25 * (1 + sy);
+    w->wy[3] = 0.25 * (1 - cy);
     for (k = 0; k < 4; ++k) {
         const int j = w->j0 + k;
         if (j < 1 || j > g->ny - 1) w->wy[k] = 0;

@@ -398,9 +398,10 @@ static double triad_gbs(int threads, size_t doubles)
    gather (one sub-step here), 68 a node for the rest (right sides, band
    sweeps, divergence, gradient, update, scan), and 5 N log2 N a complex
    FFT of N points: two of n points on n - 1 rows (diffusion) and two of
-   n/2 points on the pressure's lines, two coarse rows a line in groups of
-   32 (41 lines for the 81 rows at n = 160), with 8 flops a coarse row and
-   mode to part the rows and join them: 8.6 MFLOP at n = 160. The least
+   n/2 points on the pressure's lines, two coarse rows a line in the
+   header's groups of RBC__PROJ_ROWS (41 lines for the 81 rows at n = 160),
+   with 8 flops a coarse row and mode to part the rows and join them: 8.6
+   MFLOP at n = 160. The least
    traffic: 10 doubles a node (u, v and the force read, u, v and u' written,
    the pressure). */
 static int bench_scale(int n, int steps)
@@ -409,11 +410,16 @@ static int bench_scale(int n, int steps)
     rbc_fluid *f;
     char msg[512];
     const double nodes = (double)n * n, lg = log2((double)n);
-    const int ncy = n / 2 + 1, lines = ncy / 32 * 16 + (ncy % 32 + 1) / 2;
-    const double flops = 255.0 * nodes + 2 * 5.0 * n * lg * (n - 1) + 2 * 5.0 * (n / 2) * (lg - 1) * lines +
-                         8.0 * ncy * (n / 4 + 1);
+    const int ncy = n / 2 + 1;
+    int g, Jn, lines = 0; /* the pressure's DFT lines, as the header groups its rows */
+    double flops;
     const double bytes = 80.0 * nodes;
     double ms, fastest, peak, gbs, bound;
+    for (g = 0; g * RBC__PROJ_ROWS < ncy; ++g) {
+        rbc__proj_group(ncy, g, &Jn);
+        lines += rbc__proj_lines(Jn);
+    }
+    flops = 255.0 * nodes + 2 * 5.0 * n * lg * (n - 1) + 2 * 5.0 * (n / 2) * (lg - 1) * lines + 8.0 * ncy * (n / 4 + 1);
     if (rbc_fluid_create(&c, NULL, &f, msg, sizeof msg) != RBC_SUCCESS) return fprintf(stderr, "%s\n", msg), 1;
     if (time_steps(f, steps, &ms, &fastest)) return 1;
     rbc_fluid_destroy(f);
