@@ -6087,7 +6087,7 @@ typedef struct rbc__ibw {
    first terms left out are below |t|^19/19! < 1e-19 and |t|^18/18! < 3e-18,
    so the error is the rounding, a few 1e-16 (tests: against libm). Two
    libm sincos calls a node were 7 % of a dense suspension's step. */
-static void rbc__sincos_quarter(double u, double *s, double *c)
+RBC__INLINE void rbc__sincos_quarter(double u, double *s, double *c)
 {
     const double t = 0.5 * RBC__PI * (u - 0.5), z = t * t;
     const double st =
@@ -6101,21 +6101,27 @@ static void rbc__sincos_quarter(double u, double *s, double *c)
     *c = (ct - st) * r;
 }
 
-static void rbc__ib_weights(const rbc__grid *g, double X, double Y, rbc__ibw *w)
+/* A node's cell: i0, j0 into w, and its offsets u in x and y */
+RBC__INLINE void rbc__ib_cell(const rbc__grid *g, double X, double Y, rbc__ibw *w, double *ux, double *uy)
 {
     const double h = g->h, L = g->length;
     const double Xw = fmod(X, L) + (X < 0 ? L : 0); /* periodic: into [0, L), exact */
     const double xs = Xw / h, ys = Y / h, fxl = floor(xs), fyl = floor(ys);
-    double sx, cx, sy, cy, sum = 0; /* sin and cos of pi u/2, u the node's offset in its cell */
-    int k;
     w->i0 = (int)fxl - 1; /* in [-1, nx] */
     if (w->i0 < 0) w->i0 += g->nx;
     if (w->i0 >= g->nx) w->i0 -= g->nx;
     w->j0 = (int)fyl - 1;
-    /* grid point i0 + b lies r = u + 1 - b from the node: 1 + cos(pi r/2) is
-       1 - sin, 1 + cos, 1 + sin, 1 - cos of pi u/2 for b = 0 .. 3 */
-    rbc__sincos_quarter(xs - fxl, &sx, &cx);
-    rbc__sincos_quarter(ys - fyl, &sy, &cy);
+    *ux = xs - fxl, *uy = ys - fyl;
+}
+
+/* The weights from sin and cos of pi u/2 in x (sx, cx) and y (sy, cy):
+   grid point i0 + b lies r = u + 1 - b from the node, and 1 + cos(pi r/2)
+   is 1 - sin, 1 + cos, 1 + sin, 1 - cos of pi u/2 for b = 0 .. 3; the y
+   weights then restricted to the interior rows */
+RBC__INLINE void rbc__ib_fill(const rbc__grid *g, double sx, double cx, double sy, double cy, rbc__ibw *w)
+{
+    double sum = 0;
+    int k;
     w->wx[0] = 0.25 * (1 - sx);
     w->wx[1] = 0.25 * (1 + cx);
     w->wx[2] = 0.25 * (1 + sx);
@@ -6131,6 +6137,33 @@ static void rbc__ib_weights(const rbc__grid *g, double X, double Y, rbc__ibw *w)
     }
     if (sum != 1.0)
         for (k = 0; k < 4; ++k) w->wy[k] /= sum;
+}
+
+static void rbc__ib_weights(const rbc__grid *g, double X, double Y, rbc__ibw *w)
+{
+    double ux, uy, sx, cx, sy, cy; /* sin and cos of pi u/2, u the node's offset in its cell */
+    rbc__ib_cell(g, X, Y, w, &ux, &uy);
+    rbc__sincos_quarter(ux, &sx, &cx);
+    rbc__sincos_quarter(uy, &sy, &cy);
+    rbc__ib_fill(g, sx, cx, sy, cy, w);
+}
+
+/* The weights of nodes 0 .. n-1 (rbc__ib_weights node by node): the
+   series of RBC__IB_CHUNK nodes at a time in one loop over contiguous
+   arrays, which vectorizes. The same operations, so the same bits. */
+#define RBC__IB_CHUNK 16
+static void rbc__ib_weights_n(const rbc__grid *g, int n, const double *X, const double *Y, rbc__ibw *w)
+{
+    double u[2 * RBC__IB_CHUNK], s[2 * RBC__IB_CHUNK], c[2 * RBC__IB_CHUNK]; /* x at k, y at k + CHUNK */
+    int i0, k;
+    for (i0 = 0; i0 < n; i0 += RBC__IB_CHUNK) {
+        const int m = n - i0 < RBC__IB_CHUNK ? n - i0 : RBC__IB_CHUNK;
+        for (k = 0; k < m; ++k) rbc__ib_cell(g, X[i0 + k], Y[i0 + k], &w[i0 + k], &u[k], &u[RBC__IB_CHUNK + k]);
+        for (k = m; k < RBC__IB_CHUNK; ++k) u[k] = u[RBC__IB_CHUNK + k] = 0.5; /* unused, defined */
+        RBC__IVDEP
+        for (k = 0; k < 2 * RBC__IB_CHUNK; ++k) rbc__sincos_quarter(u[k], &s[k], &c[k]);
+        for (k = 0; k < m; ++k) rbc__ib_fill(g, s[k], c[k], s[RBC__IB_CHUNK + k], c[RBC__IB_CHUNK + k], &w[i0 + k]);
+    }
 }
 
 /* (11): (U, V) = sum h^2 (u, v) D_h at the node with weights w */
@@ -7493,10 +7526,8 @@ static void rbc__body_commit(rbc__body *b, const rbc__lie_view *v)
 {
     int i;
     rbc__body_take_proposal(b);
-    for (i = 0; i < b->n; ++i) {
-        rbc__ib_weights(&v->grid, b->x[i], b->y[i], &b->w[i]);
-        rbc__ib_spread(&v->grid, v->fx, v->fy, &b->w[i], b->fx[i], b->fy[i]);
-    }
+    rbc__ib_weights_n(&v->grid, b->n, b->x, b->y, b->w);
+    for (i = 0; i < b->n; ++i) rbc__ib_spread(&v->grid, v->fx, v->fy, &b->w[i], b->fx[i], b->fy[i]);
     b->spread = 1;
 }
 
@@ -7542,10 +7573,8 @@ static int rbc__sim_spread_hook(void *ctx, const rbc__lie_view *v)
         rbc__body *b = &s->bodies[bi];
         const int committed = b->spread && !all;
         const double *Fx = committed ? b->fx : b->fxn, *Fy = committed ? b->fy : b->fyn;
-        for (i = 0; i < b->n; ++i) {
-            if (!b->spread) rbc__ib_weights(&v->grid, b->x[i], b->y[i], &b->w[i]);
-            rbc__ib_spread(&v->grid, v->fx, v->fy, &b->w[i], Fx[i], Fy[i]);
-        }
+        if (!b->spread) rbc__ib_weights_n(&v->grid, b->n, b->x, b->y, b->w);
+        for (i = 0; i < b->n; ++i) rbc__ib_spread(&v->grid, v->fx, v->fy, &b->w[i], Fx[i], Fy[i]);
         b->spread = 1;
     }
     return RBC_SUCCESS;
@@ -7563,10 +7592,8 @@ static int rbc__sim_predict_hook(void *ctx, const rbc__lie_view *v)
     if (s->cfg.contact_energy > 0 && (rc = rbc__sim_contact(s)) != RBC_SUCCESS) return rc;
     for (bi = 0; bi < s->nbody; ++bi) {
         rbc__body *b = &s->bodies[bi];
-        for (i = 0; i < b->n; ++i) {
-            rbc__ib_weights(&v->grid, b->xn[i], b->yn[i], &b->wmid[i]);
-            rbc__ib_spread(&v->grid, v->fx, v->fy, &b->wmid[i], b->fxn[i], b->fyn[i]);
-        }
+        rbc__ib_weights_n(&v->grid, b->n, b->xn, b->yn, b->wmid);
+        for (i = 0; i < b->n; ++i) rbc__ib_spread(&v->grid, v->fx, v->fy, &b->wmid[i], b->fxn[i], b->fyn[i]);
     }
     return RBC_SUCCESS;
 }
@@ -7577,13 +7604,13 @@ static int rbc__sim_predict_hook(void *ctx, const rbc__lie_view *v)
 static int rbc__sim_correct_hook(void *ctx, const rbc__lie_view *v)
 {
     rbc_sim *s = (rbc_sim *)ctx;
-    int bi, i, rc;
+    int bi, rc;
     if ((rc = rbc__sim_move_all(s, v, 1)) != RBC_SUCCESS) return rc;
     if (s->cfg.contact_energy > 0 && (rc = rbc__sim_contact(s)) != RBC_SUCCESS) return rc;
     for (bi = 0; bi < s->nbody; ++bi) {
         rbc__body *b = &s->bodies[bi];
         rbc__body_take_proposal(b);
-        for (i = 0; i < b->n; ++i) rbc__ib_weights(&v->grid, b->x[i], b->y[i], &b->w[i]);
+        rbc__ib_weights_n(&v->grid, b->n, b->x, b->y, b->w);
         b->spread = 1;
     }
     return RBC_SUCCESS;
@@ -7833,7 +7860,7 @@ static int rbc__sim_implicit_hook(void *ctx, const rbc__lie_view *view)
     const size_t nn = (size_t)(s->grid.ny + 1) * s->grid.nx;
     rbc__implicit_ws ws;
     double *mem;
-    int bi, i, o = 0, ob = 0, rc = RBC_SUCCESS, neg;
+    int bi, o = 0, ob = 0, rc = RBC_SUCCESS, neg;
     size_t k;
     if (s->nbody == 0) return RBC_SUCCESS;
     if (!(mem = rbc__implicit_ws_init(s, &ws))) {
@@ -7843,7 +7870,7 @@ static int rbc__sim_implicit_hook(void *ctx, const rbc__lie_view *view)
     for (bi = 0; bi < s->nbody && rc == RBC_SUCCESS; ++bi) {
         rbc__body *bd = &s->bodies[bi];
         const int n2b = 2 * bd->n;
-        for (i = 0; i < bd->n; ++i) rbc__ib_weights(&s->grid, bd->x[i], bd->y[i], &bd->wmid[i]);
+        rbc__ib_weights_n(&s->grid, bd->n, bd->x, bd->y, bd->wmid);
         if ((rc = bd->kind->stiffness(bd, ws.A + ob, ws.u + o, &ws.cc[bi])) != RBC_SUCCESS)
             rbc__format(s->msg, sizeof s->msg, "step %ld: cell %d folded (its stiffness is not defined)", view->step, bi);
         else
@@ -8335,7 +8362,7 @@ static int rbc__sim_load_body(rbc_sim *s, rbc__buf *b, unsigned version, long lo
     rbc__body tmp, *body;
     long long nodes, tag = kind->tag;
     double *xy;
-    int i, rc;
+    int rc;
     if (version >= 2) tag = rbc__get_i(b);
     nodes = rbc__get_i(b);
     if (!b->bad && !(kind = rbc__body_kind_of_tag(tag))) {
@@ -8371,7 +8398,7 @@ static int rbc__sim_load_body(rbc_sim *s, rbc__buf *b, unsigned version, long lo
     body->spread = rbc__get_i(b) != 0;
     /* the weights of the last spread: a function of the positions, so
        recomputed (bit-identical) rather than trusted from the file */
-    for (i = 0; i < body->n; ++i) rbc__ib_weights(&s->grid, body->x[i], body->y[i], &body->w[i]);
+    rbc__ib_weights_n(&s->grid, body->n, body->x, body->y, body->w);
     if ((rc = kind->load(b, body, 1, s->msg, sizeof s->msg)) != RBC_SUCCESS) {
         rbc__format(msg, n, "rbc_sim_load: '%s': cell %lld: %s", path, bi,
                     b->bad ? "truncated or corrupt" : s->msg);

@@ -313,6 +313,25 @@ static void test_ib_kernel(void)
         for (k = 0; k < 50; ++k) sF += FX[k];
         CHECK(fabs(sf - sF) <= 1e-13 * 50, "spread force %.17g vs %.17g", sf, sF);
     }
+    {
+        /* the bodies' weights come from rbc__ib_weights_n, its series in
+           chunks of RBC__IB_CHUNK nodes (vectorized): the same operations
+           as node by node, so the same bits: on the first 1 .. 18, 34 and
+           50 of the nodes above (at the walls, past x = L; 50 is three
+           chunks and a part) */
+        rbc__ibw wn[50];
+        int n, bad = 0;
+        for (n = 1; n <= 50; n += n < 18 ? 1 : 16) {
+            rbc__ib_weights_n(&g, n, X, Y, wn);
+            for (k = 0; k < n; ++k) {
+                rbc__ibw w;
+                rbc__ib_weights(&g, X[k], Y[k], &w);
+                bad += w.i0 != wn[k].i0 || w.j0 != wn[k].j0;
+                for (b = 0; b < 4; ++b) bad += w.wx[b] != wn[k].wx[b] || w.wy[b] != wn[k].wy[b];
+            }
+        }
+        CHECK(bad == 0, "rbc__ib_weights_n differs from rbc__ib_weights in %d values", bad);
+    }
     rbc_fluid_destroy(f);
 }
 
