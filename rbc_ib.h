@@ -6139,31 +6139,33 @@ RBC__INLINE void rbc__ib_fill(const rbc__grid *g, double sx, double cx, double s
         for (k = 0; k < 4; ++k) w->wy[k] /= sum;
 }
 
-static void rbc__ib_weights(const rbc__grid *g, double X, double Y, rbc__ibw *w)
-{
-    double ux, uy, sx, cx, sy, cy; /* sin and cos of pi u/2, u the node's offset in its cell */
-    rbc__ib_cell(g, X, Y, w, &ux, &uy);
-    rbc__sincos_quarter(ux, &sx, &cx);
-    rbc__sincos_quarter(uy, &sy, &cy);
-    rbc__ib_fill(g, sx, cx, sy, cy, w);
-}
-
-/* The weights of nodes 0 .. n-1 (rbc__ib_weights node by node): the
-   series of RBC__IB_CHUNK nodes at a time in one loop over contiguous
-   arrays, which vectorizes. The same operations, so the same bits. */
+/* The weights of nodes 0 .. n-1: the series of RBC__IB_CHUNK nodes at a
+   time in one loop over contiguous arrays, which vectorizes. One node
+   (rbc__ib_weights) takes the same path, so that a compiler that fuses
+   multiplies and adds (-ffp-contract=fast, the default of GNU C and C++)
+   cannot fuse them differently for one node and for many: the same bits
+   either way. */
 #define RBC__IB_CHUNK 16
 static void rbc__ib_weights_n(const rbc__grid *g, int n, const double *X, const double *Y, rbc__ibw *w)
 {
-    double u[2 * RBC__IB_CHUNK], s[2 * RBC__IB_CHUNK], c[2 * RBC__IB_CHUNK]; /* x at k, y at k + CHUNK */
+    double ux[RBC__IB_CHUNK], uy[RBC__IB_CHUNK], sx[RBC__IB_CHUNK], cx[RBC__IB_CHUNK], sy[RBC__IB_CHUNK],
+        cy[RBC__IB_CHUNK];
     int i0, k;
     for (i0 = 0; i0 < n; i0 += RBC__IB_CHUNK) {
         const int m = n - i0 < RBC__IB_CHUNK ? n - i0 : RBC__IB_CHUNK;
-        for (k = 0; k < m; ++k) rbc__ib_cell(g, X[i0 + k], Y[i0 + k], &w[i0 + k], &u[k], &u[RBC__IB_CHUNK + k]);
-        for (k = m; k < RBC__IB_CHUNK; ++k) u[k] = u[RBC__IB_CHUNK + k] = 0.5; /* unused, defined */
+        for (k = 0; k < m; ++k) rbc__ib_cell(g, X[i0 + k], Y[i0 + k], &w[i0 + k], &ux[k], &uy[k]);
         RBC__IVDEP
-        for (k = 0; k < 2 * RBC__IB_CHUNK; ++k) rbc__sincos_quarter(u[k], &s[k], &c[k]);
-        for (k = 0; k < m; ++k) rbc__ib_fill(g, s[k], c[k], s[RBC__IB_CHUNK + k], c[RBC__IB_CHUNK + k], &w[i0 + k]);
+        for (k = 0; k < m; ++k) rbc__sincos_quarter(ux[k], &sx[k], &cx[k]);
+        RBC__IVDEP
+        for (k = 0; k < m; ++k) rbc__sincos_quarter(uy[k], &sy[k], &cy[k]);
+        for (k = 0; k < m; ++k) rbc__ib_fill(g, sx[k], cx[k], sy[k], cy[k], &w[i0 + k]);
     }
+}
+
+/* one node's weights */
+static void rbc__ib_weights(const rbc__grid *g, double X, double Y, rbc__ibw *w)
+{
+    rbc__ib_weights_n(g, 1, &X, &Y, w);
 }
 
 /* (11): (U, V) = sum h^2 (u, v) D_h at the node with weights w */

@@ -315,10 +315,10 @@ static void test_ib_kernel(void)
     }
     {
         /* the bodies' weights come from rbc__ib_weights_n, its series in
-           chunks of RBC__IB_CHUNK nodes (vectorized): the same operations
-           as node by node, so the same bits: on the first 1 .. 18, 34 and
-           50 of the nodes above (at the walls, past x = L; 50 is three
-           chunks and a part) */
+           chunks of RBC__IB_CHUNK nodes (vectorized), and a node in a chunk
+           gets the bits it gets alone (in a chunk of one, the loops' scalar
+           remainder): on the first 1 .. 18, 34 and 50 of the nodes above
+           (at the walls, past x = L; 50 is three chunks and a part) */
         rbc__ibw wn[50];
         int n, bad = 0;
         for (n = 1; n <= 50; n += n < 18 ? 1 : 16) {
