@@ -84,6 +84,14 @@ compile-check: | deps $(B)
 	    && echo "compile-check: ok   $$(basename $$c) -DRBC_IB_NO_IO without zlib: $$(cut -c8- $(B)/no_io.log)" \
 	    || { echo "compile-check: FAIL $$c -DRBC_IB_NO_IO"; exit 1; }; \
 	done
+	@# multiply-add fusion on (GNU C's and C++'s default) and vectorized: one
+	@# node's kernel weights equal a chunk's (rbc__ib_weights_n), bit for bit
+	@for c in $(shell command -v gcc 2>/dev/null) $(shell command -v g++ 2>/dev/null); do \
+	  case $$c in *++) x="-x c++";; *) x=-std=gnu99;; esac; \
+	  $$c $$x -O3 -march=native -w -o $(B)/cc_fma tests/run_tests.c $(LIBS) && $(B)/cc_fma 'ib: partition of unity' >/dev/null \
+	    && echo "compile-check: ok   $$(basename $$c) $$x -O3 -march=native (fused multiply-adds): the kernel's weights, one node and chunks" \
+	    || { echo "compile-check: FAIL $$c $$x -O3 -march=native: ib: partition of unity"; exit 1; }; \
+	done
 	@python3 tests/func_length.py --limit 120 --allow rbc__bfly rbc_ib.h && python3 tests/func_length.py --limit 80 tools/rbc_run.c \
 	  && echo "compile-check: ok   no function over 120 lines in rbc_ib.h (but the FFT butterflies), none over 80 in rbc_run.c" \
 	  || { echo "compile-check: FAIL function length"; exit 1; }
