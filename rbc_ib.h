@@ -9398,7 +9398,9 @@ RBC_IB_DEF int rbc_write_cells_csv(const rbc_sim *s, const char *path, char *msg
             round-off only (tests/ref/ rewritten): the pressure solve
             transforms two real rows as one complex line, half the DFTs;
             the kernel's sine and cosine are a series on a quarter turn
-            (rbc__sincos_quarter), not libm's sin and cos.
+            (rbc__sincos_quarter), not libm's sin and cos. The bodies'
+            weights in chunks of 16 nodes, the series vectorized, one node
+            a chunk of one (the same bits, also with fused multiply-adds).
      0.2.0  the Lie step as named stages with one force hook (rbc_fluid_step
             and rbc_sim_step share it); immersed bodies behind a per-kind
             table (the membrane the first kind); checkpoint version 2 (kind
